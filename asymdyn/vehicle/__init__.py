@@ -1,0 +1,1 @@
+"""Job A (seed 000): vertical dynamics of asymmetric rail and road vehicles."""

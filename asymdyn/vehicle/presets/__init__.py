@@ -1,0 +1,57 @@
+"""Built-in vehicles, kept as TOML files a user can copy and edit.
+
+``paper-9dof`` is the paper's Fig. 1 model with passenger-coach data,
+``paper-9dof-asymmetric`` the same coach with an off-centre load and unequal springs
+(the default vehicle of ``asymdyn run``), ``road-2axle`` a light truck.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+from pathlib import Path
+
+from asymdyn.errors import InputError
+
+DEFAULT = "paper-9dof-asymmetric"
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names of the built-in vehicles.
+
+    Examples
+    --------
+    >>> preset_names()
+    ('paper-9dof', 'paper-9dof-asymmetric', 'road-2axle')
+    """
+    files = resources.files(__name__).iterdir()
+    return tuple(sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml")))
+
+
+def preset_text(name: str) -> str:
+    """The TOML text of a preset, comments included."""
+    if name not in preset_names():
+        raise InputError("preset", f"unknown preset {name!r}; presets are {list(preset_names())}")
+    return resources.files(__name__).joinpath(f"{name}.toml").read_text(encoding="utf-8")
+
+
+def preset(name: str = DEFAULT):
+    """A built-in vehicle.
+
+    Examples
+    --------
+    >>> preset("road-2axle").coordinates
+    ('body.w', 'body.phix', 'body.phiy', 'axle1.w', 'axle1.phix', 'axle2.w', 'axle2.phix')
+    """
+    import tomllib
+
+    from asymdyn.vehicle.files import vehicle_from_dict
+
+    return vehicle_from_dict(tomllib.loads(preset_text(name)), source=name)
+
+
+def write_preset(name: str, path: str | os.PathLike) -> Path:
+    """Write a preset's TOML file (atomically) for the user to edit."""
+    from asymdyn.vehicle.files import write_text_atomic
+
+    return write_text_atomic(path, preset_text(name))

@@ -1,0 +1,110 @@
+"""Static equilibrium under gravity and static wheel loads (SPEC A.6).
+
+The plates are statically indeterminate: the stiffness decides how an off-centre
+CoG shares the weight among the springs. ``K q0 = f_g`` with ``f_g = -m g`` on every
+heave coordinate (coordinates are taken at the CoG, so gravity gives no moment).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.constants import g as STANDARD_GRAVITY
+
+from asymdyn.vehicle.assemble import System, assemble
+from asymdyn.vehicle.model import Vehicle
+
+
+@dataclass(frozen=True)
+class WheelLoad:
+    """Static vertical load of one wheel on the rail or road (N, positive pressing)."""
+
+    name: str
+    at: tuple[float, float]
+    load_n: float
+
+
+@dataclass(frozen=True)
+class StaticState:
+    """Static equilibrium of a vehicle under gravity.
+
+    Attributes
+    ----------
+    q0 : ndarray (n,)
+        Static displacement of every coordinate (m, rad), from the unloaded springs.
+    deflections : dict
+        Spring name -> deflection ``a . q0`` (m; negative = compressed).
+    spring_forces : dict
+        Spring name -> force (N; positive = compression, carrying weight).
+    wheels : tuple of WheelLoad
+        Static wheel loads Q0, springs on a wheel summed, unsprung mass added.
+    total_weight_n : float
+        Weight of all bodies and unsprung masses.
+    """
+
+    coordinates: tuple[str, ...]
+    q0: np.ndarray
+    deflections: dict
+    spring_forces: dict
+    wheels: tuple[WheelLoad, ...]
+    total_weight_n: float
+    gravity: float
+
+    def wheel_load(self, name: str) -> float:
+        return next(w.load_n for w in self.wheels if w.name == name)
+
+
+def static_state(vehicle: Vehicle, system: System | None = None, gravity: float = STANDARD_GRAVITY) -> StaticState:
+    """Static equilibrium, spring deflections and wheel loads.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    system : System, optional
+        The assembled vehicle, if already at hand.
+    gravity : float
+        m/s^2 (standard gravity by default).
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> st = static_state(preset("paper-9dof"))
+    >>> round(sum(w.load_n for w in st.wheels) / st.total_weight_n, 12)
+    1.0
+    >>> round(st.wheel_load("1L") / 1e3, 2)     # kN: a quarter of a bogie and an eighth of the body
+    57.65
+    """
+    system = system or assemble(vehicle)
+    f = np.zeros(system.n)
+    for b in vehicle.bodies:
+        f[system.coordinates.index(f"{b.name}.w")] = -b.mass * gravity
+    q0 = np.linalg.solve(system.K, f)
+    delta = system.spring_influence @ q0
+    k = np.array([s.k for s in vehicle.springs])
+    force = -k * delta
+    unsprung = {w.name: w.mass for w in vehicle.wheels}
+    loads: dict[str, list] = {}
+    for s, F in zip(vehicle.springs, force):
+        wheel = vehicle.wheel_of(s)
+        if wheel is not None:
+            loads.setdefault(wheel, []).append((s.at, F))
+    wheels = tuple(
+        WheelLoad(
+            name,
+            tuple(float(x) for x in np.mean([at for at, _ in parts], axis=0)),
+            float(sum(F for _, F in parts) + unsprung.get(name, 0.0) * gravity),
+        )
+        for name, parts in loads.items()
+    )
+    weight = gravity * (sum(b.mass for b in vehicle.bodies) + sum(unsprung.values()))
+    names = [s.name for s in vehicle.springs]
+    return StaticState(
+        coordinates=system.coordinates,
+        q0=q0,
+        deflections=dict(zip(names, map(float, delta))),
+        spring_forces=dict(zip(names, map(float, force))),
+        wheels=wheels,
+        total_weight_n=float(weight),
+        gravity=gravity,
+    )
