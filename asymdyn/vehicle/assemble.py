@@ -115,6 +115,11 @@ def _link_rows(layout: Layout, vals: np.ndarray, ends: np.ndarray, prm: np.ndarr
     return A[:, :, :n], coef
 
 
+def _symmetric(A: np.ndarray) -> np.ndarray:
+    """Mirror the upper triangle: einsum's summation order leaves 1-ulp asymmetries."""
+    return np.triu(A) + np.swapaxes(np.triu(A, 1), -1, -2)
+
+
 def _extend(layout: Layout, values) -> np.ndarray:
     vals = np.asarray(values)
     if vals.ndim == 1:
@@ -162,10 +167,10 @@ def assemble_batch(vehicle: Vehicle, values, layout: Layout | None = None) -> Ma
     M[:, bc[:, 2], bc[:, 1]] = -vals[:, bp[:, 3]]
     M = M[:, :n, :n]
     A, k = _link_rows(layout, vals, layout.spring_ends, layout.spring_params)
-    K = np.einsum("bsi,bs,bsj->bij", A, k, A)
+    K = _symmetric(np.einsum("bsi,bs,bsj->bij", A, k, A))
     if len(layout.damper_ends):
         Ad, c = _link_rows(layout, vals, layout.damper_ends, layout.damper_params)
-        C = np.einsum("bsi,bs,bsj->bij", Ad, c, Ad)
+        C = _symmetric(np.einsum("bsi,bs,bsj->bij", Ad, c, Ad))
     else:
         C = np.zeros_like(M)
     return Matrices(M, C, K)

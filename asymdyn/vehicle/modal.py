@@ -152,7 +152,9 @@ def _mode_name(vehicle: Vehicle, coords, shape: np.ndarray, M: np.ndarray) -> st
 
     name = word(order[0])
     if len(order) > 1 and energy[order[1]] > 0.25 * energy.sum():
-        name += f" + {word(order[1])}"
+        a, b = order[0], order[1]
+        phase = "in phase" if shape[a] * shape[b] > 0 else "anti-phase"
+        name += f" + {word(b)} ({phase})"
     return name
 
 

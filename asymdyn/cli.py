@@ -1,0 +1,244 @@
+"""The ``asymdyn`` command.
+
+Exit status: 0 done, 2 bad input (one message on stderr, no traceback), 1 a bug.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+from rich.console import Console
+from rich.table import Table
+
+from asymdyn.errors import InputError
+from asymdyn.vehicle import presets
+from asymdyn.vehicle.assemble import assemble
+from asymdyn.vehicle.files import load_vehicle
+from asymdyn.vehicle.modal import Modes, group_coupling, modes
+from asymdyn.vehicle.static import StaticState, static_state
+
+out = Console(highlight=False)
+out.width = max(out.width, 120)  # tables stay readable when piped (rich defaults to 80)
+err = Console(stderr=True, highlight=False)
+
+
+def _vehicle(spec: str):
+    """A vehicle file, or the name of a preset."""
+    if Path(spec).exists() or spec not in presets.preset_names():
+        if not Path(spec).exists():
+            raise InputError(
+                "VEHICLE", f"{spec!r}: no such file, nor a preset ({', '.join(presets.preset_names())})"
+            )
+        return load_vehicle(spec)
+    return presets.preset(spec)
+
+
+def _emit_json(doc: dict) -> None:
+    click.echo(json.dumps(doc, indent=2))
+
+
+# -- documents (the JSON contract of SPEC "Files and commands") -----------------------
+def modes_document(m: Modes) -> dict:
+    doc = {
+        "coordinates": list(m.coordinates),
+        "frequencies_hz": m.frequencies_hz.tolist(),
+        "omega_rad_s": m.omega.tolist(),
+        "modes": m.shapes.T.tolist(),
+        "names": list(m.names),
+        "groups": [list(g.coordinates) for g in m.groups],
+        "group_names": [g.name for g in m.groups],
+    }
+    if m.damped is not None:
+        doc["damping_ratio"] = m.damped.damping_ratio.tolist()
+        doc["damped_frequencies_hz"] = m.damped.damped_frequencies_hz.tolist()
+    return doc
+
+
+def static_document(st: StaticState) -> dict:
+    return {
+        "wheels": [{"name": w.name, "at": list(w.at), "load_n": w.load_n} for w in st.wheels],
+        "deflections": st.deflections,
+        "spring_forces_n": st.spring_forces,
+        "total_weight_n": st.total_weight_n,
+    }
+
+
+# -- tables ---------------------------------------------------------------------------
+def _modes_table(m: Modes) -> Table:
+    table = Table(title="Natural modes (undamped; angles in the paper's signs: +phix lowers the left side)")
+    for col in ("#", "f (Hz)", "omega (rad/s)", "name", "group"):
+        table.add_column(col, justify="right" if col not in ("name", "group") else "left", no_wrap=col in ("name", "group"))
+    if m.damped is not None:
+        table.add_column("damped f (Hz)", justify="right")
+        table.add_column("zeta", justify="right")
+    for i, (f, w, name) in enumerate(zip(m.frequencies_hz, m.omega, m.names)):
+        row = [str(i + 1), f"{f:.4f}", f"{w:.3f}", name, m.groups[m.group_of[i]].name]
+        if m.damped is not None:
+            row += [f"{m.damped.damped_frequencies_hz[i]:.4f}", f"{m.damped.damping_ratio[i]:.3f}"]
+        table.add_row(*row)
+    return table
+
+
+def _groups_table(m: Modes, coupling: dict | None = None) -> Table:
+    table = Table(title="Uncoupled groups of coordinates (block structure of M and K)")
+    table.add_column("group")
+    table.add_column("coordinates")
+    for g in m.groups:
+        table.add_row(g.name, ", ".join(g.coordinates))
+    return table
+
+
+def _coupling_table(coupling: dict) -> Table:
+    table = Table(title="Asymmetries that would couple the groups (a change of this number breaks the blocks)")
+    table.add_column("groups coupled")
+    table.add_column("by changing")
+    by_pair: dict = {}
+    for path, pairs in coupling.items():
+        for pair in pairs:
+            by_pair.setdefault(pair, []).append(path)
+    for (a, b), paths in by_pair.items():
+        shown = ", ".join(paths[:6]) + (f", ... ({len(paths)} in all)" if len(paths) > 6 else "")
+        table.add_row(f"{a} <-> {b}", shown)
+    return table
+
+
+def _static_table(st: StaticState) -> Table:
+    table = Table(title=f"Static wheel loads (total weight {st.total_weight_n / 1e3:.2f} kN)")
+    for col in ("wheel", "X (m)", "Y (m)", "Q0 (kN)", "share (%)"):
+        table.add_column(col, justify="left" if col == "wheel" else "right")
+    for w in st.wheels:
+        table.add_row(w.name, f"{w.at[0]:.3f}", f"{w.at[1]:.3f}", f"{w.load_n / 1e3:.3f}",
+                      f"{100 * w.load_n / st.total_weight_n:.2f}")
+    return table
+
+
+# -- commands -------------------------------------------------------------------------
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="asymdyn")
+def cli():
+    """asymdyn: dynamics of asymmetric vehicles and carriers.
+
+    VEHICLE is a vehicle TOML file or the name of a preset
+    (paper-9dof, paper-9dof-asymmetric, road-2axle).
+    """
+
+
+@cli.command("preset")
+@click.argument("name", required=False)
+@click.option("-o", "--output", type=click.Path(dir_okay=False), help="file to write (default NAME.toml; '-' for stdout)")
+@click.option("--list", "list_", is_flag=True, help="list the presets")
+def preset_cmd(name, output, list_):
+    """Write a built-in vehicle as a TOML file to edit."""
+    if list_ or not name:
+        for p in presets.preset_names():
+            click.echo(p)
+        return
+    text = presets.preset_text(name)
+    if output == "-":
+        click.echo(text, nl=False)
+        return
+    path = presets.write_preset(name, output or f"{name}.toml")
+    err.print(f"wrote {path}")
+
+
+@cli.command("modes")
+@click.argument("vehicle")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw the mode shapes to a PNG file")
+def modes_cmd(vehicle, as_json, plot):
+    """Natural frequencies, mode shapes, names and uncoupled groups."""
+    v = _vehicle(vehicle)
+    system = assemble(v)
+    m = modes(system)
+    if plot:
+        from asymdyn.report.modes_plot import plot_modes
+
+        plot_modes(m, system, plot)
+        err.print(f"wrote {plot}")
+    if as_json:
+        _emit_json(modes_document(m))
+        return
+    out.print(_modes_table(m))
+    out.print(_groups_table(m))
+
+
+@cli.command("static")
+@click.argument("vehicle")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+def static_cmd(vehicle, as_json):
+    """Static equilibrium: wheel loads and spring deflections."""
+    v = _vehicle(vehicle)
+    st = static_state(v)
+    if as_json:
+        _emit_json(static_document(st))
+        return
+    out.print(_static_table(st))
+    table = Table(title="Static spring deflections (negative = compressed)")
+    for col in ("spring", "deflection (mm)", "force (kN)"):
+        table.add_column(col, justify="left" if col == "spring" else "right")
+    for name, d in st.deflections.items():
+        table.add_row(name, f"{1e3 * d:.3f}", f"{st.spring_forces[name] / 1e3:.3f}")
+    out.print(table)
+
+
+@cli.command("equations")
+@click.argument("vehicle")
+@click.option("--latex", is_flag=True, help="print LaTeX instead of plain text")
+@click.option("--numeric", is_flag=True, help="substitute every number (exact rationals)")
+@click.option("--symbolic", "symbolic", multiple=True, metavar="PATH",
+              help="keep only these parameters symbolic (repeatable), e.g. bodies.body.cog.y")
+@click.option("--notation", type=click.Choice(["paths", "paper"]), help="symbol names (default: the vehicle's)")
+def equations_cmd(vehicle, latex, numeric, symbolic, notation):
+    """Equations of motion derived symbolically (Lagrange, SymPy)."""
+    from asymdyn.vehicle.lagrange import derive
+
+    v = _vehicle(vehicle)
+    which = () if numeric else (symbolic or "all")
+    with err.status("deriving the equations of motion (SymPy) ..."):
+        eq = derive(v, which, notation)
+    click.echo(eq.text(latex=latex))
+
+
+@cli.command("run")
+@click.argument("vehicle", required=False, default=presets.DEFAULT)
+def run_cmd(vehicle):
+    """The main job on a vehicle (default: the asymmetric 9-DOF coach):
+    modes, groups, what couples them, static wheel loads."""
+    v = _vehicle(vehicle)
+    system = assemble(v)
+    m = modes(system)
+    st = static_state(v, system)
+    out.rule(f"asymdyn run: {v.name}")
+    out.print(f"{len(v.bodies)} bodies, {system.n} coordinates, {len(v.springs)} springs, {len(v.dampers)} dampers")
+    out.print(_modes_table(m))
+    out.print(_groups_table(m))
+    coupling = group_coupling(v, system)
+    if len(m.groups) > 1 and coupling:
+        out.print(_coupling_table(coupling))
+    elif len(m.groups) == 1:
+        out.print("All coordinates are coupled: the vehicle's asymmetries join every group.")
+    out.print(_static_table(st))
+
+
+def main(argv=None) -> None:
+    """Entry point: bad input -> one line on stderr and exit 2."""
+    try:
+        cli.main(args=argv, prog_name="asymdyn", standalone_mode=False)
+    except InputError as exc:
+        err.print(f"asymdyn: error: {exc}", markup=False)
+        sys.exit(2)
+    except click.exceptions.Abort:
+        err.print("asymdyn: interrupted")
+        sys.exit(130)
+    except click.ClickException as exc:
+        exc.show()
+        sys.exit(exc.exit_code)
+    sys.exit(0)
+
+
+if __name__ == "__main__":
+    main()
