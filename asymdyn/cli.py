@@ -229,7 +229,7 @@ def main(argv=None) -> None:
     try:
         cli.main(args=argv, prog_name="asymdyn", standalone_mode=False)
     except InputError as exc:
-        err.print(f"asymdyn: error: {exc}", markup=False)
+        click.echo(f"asymdyn: error: {exc}", err=True)
         sys.exit(2)
     except click.exceptions.Abort:
         err.print("asymdyn: interrupted")

@@ -104,8 +104,9 @@ def _input_error(exc: ValidationError, body_names: list, lists: dict) -> InputEr
     elif loc and loc[0] in lists and len(loc) > 1 and isinstance(loc[1], int):
         parts = [f"{loc[0]}[{loc[1]}] ({lists[loc[0]][loc[1]].get('name')})"]
         loc = loc[2:]
+    shape_error = err["type"] in ("missing", "tuple_type", "too_short", "too_long")
     if loc and loc[0] in ("cog", "at") and len(loc) > 1 and isinstance(loc[1], int):
-        loc = [f"{loc[0]}[{loc[1]}]", *loc[2:]]
+        loc = [loc[0]] if shape_error else [f"{loc[0]}[{loc[1]}]", *loc[2:]]
     parts += [str(x) for x in loc]
     field = ".".join(parts)
     msg = err["msg"].removeprefix("Value error, ")
@@ -114,10 +115,10 @@ def _input_error(exc: ValidationError, body_names: list, lists: dict) -> InputEr
         return InputError(ctx_error.field, ctx_error.message)
     if err["type"] == "extra_forbidden":
         msg = "unknown key (not part of the vehicle file format)"
+    elif shape_error and parts[-1:] in (["at"], ["cog"]):
+        msg = "expected [X, Y] in metres"
     elif err["type"] == "missing":
         msg = "is required"
-    elif err["type"] in ("tuple_type", "too_short", "too_long") and parts[-1:] in (["at"], ["cog"]):
-        msg = f"expected [X, Y] in metres, got {err.get('input')!r}"
     elif err["type"] == "literal_error" or err["type"].startswith(("string", "float", "tuple")):
         msg = f"{msg}, got {err.get('input')!r}"
     return InputError(field, msg)

@@ -99,7 +99,7 @@ class SymbolicEquations:
         M_k (stiffness matrix):
           K[1,1] (w_box, w_box) = k_spring1
         Q = B_k h + B_c h' (generalized forces):
-          Q1 (w_box) = k_spring1*h_spring1
+          Q1 (w_box) = h_spring1*k_spring1
         """
         qs = [_plain(x) for x in self.q]
         hs = sp.Matrix([sp.Symbol(_plain(x)) for x in self.h])

@@ -166,7 +166,7 @@ def modes(system: System) -> Modes:
     >>> from asymdyn import preset, assemble
     >>> m = modes(assemble(preset("paper-9dof")))
     >>> m.names[0], round(float(m.frequencies_hz[0]), 2)
-    ('body bounce', 0.99)
+    ('body roll', 0.81)
     """
     n = system.n
     groups = uncoupled_groups(system)

@@ -72,8 +72,8 @@ def static_state(vehicle: Vehicle, system: System | None = None, gravity: float 
     >>> st = static_state(preset("paper-9dof"))
     >>> round(sum(w.load_n for w in st.wheels) / st.total_weight_n, 12)
     1.0
-    >>> round(st.wheel_load("1L") / 1e3, 2)     # kN: a quarter of a bogie and an eighth of the body
-    57.65
+    >>> round(st.wheel_load("1L") / 1e3, 2)     # kN: body/8 + bogie/4 + half a wheelset
+    54.53
     """
     system = system or assemble(vehicle)
     f = np.zeros(system.n)

@@ -1,0 +1,79 @@
+"""The command line: JSON contract of SPEC "Files and commands", tables, plots, presets."""
+
+import json
+
+import numpy as np
+import pytest
+
+from asymdyn import assemble, load_vehicle, modes, preset, static_state
+from asymdyn.cli import main
+
+
+def run_cli(args, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    captured = capsys.readouterr()
+    assert exc.value.code == 0, captured.err
+    return captured.out, captured.err
+
+
+def test_modes_json_has_the_contract_keys(capsys):
+    out, _ = run_cli(["modes", "paper-9dof-asymmetric", "--json"], capsys)
+    doc = json.loads(out)
+    for key in ("coordinates", "frequencies_hz", "omega_rad_s", "modes", "names", "groups", "damping_ratio"):
+        assert key in doc
+    assert doc["coordinates"][:3] == ["body.phix", "body.phiy", "body.w"]
+    f = np.array(doc["frequencies_hz"])
+    assert np.all(np.diff(f) >= 0)
+    np.testing.assert_allclose(doc["omega_rad_s"], 2 * np.pi * f, rtol=1e-15)
+    ref = modes(assemble(preset("paper-9dof-asymmetric")))
+    np.testing.assert_allclose(np.array(doc["modes"]).T, ref.shapes, rtol=1e-15)
+    assert sorted(c for g in doc["groups"] for c in g) == sorted(doc["coordinates"])
+
+
+def test_undamped_vehicle_has_no_damping_ratio(tmp_path, capsys):
+    from asymdyn import write_vehicle
+    path = write_vehicle(preset("paper-9dof").undamped(), tmp_path / "v.toml")
+    doc = json.loads(run_cli(["modes", str(path), "--json"], capsys)[0])
+    assert "damping_ratio" not in doc
+
+
+def test_static_json(capsys):
+    doc = json.loads(run_cli(["static", "paper-9dof-asymmetric", "--json"], capsys)[0])
+    assert set(doc) >= {"wheels", "deflections", "total_weight_n"}
+    assert all(set(w) >= {"name", "at", "load_n"} for w in doc["wheels"])
+    assert sum(w["load_n"] for w in doc["wheels"]) == pytest.approx(doc["total_weight_n"], rel=1e-12)
+    assert doc["deflections"]["A111"] == pytest.approx(static_state(preset("paper-9dof-asymmetric")).deflections["A111"])
+
+
+def test_run_prints_modes_groups_and_loads(capsys):
+    out, _ = run_cli(["run"], capsys)
+    for words in ("paper-9dof-asymmetric", "Natural modes", "body bounce", "Uncoupled groups", "Static wheel loads"):
+        assert words in out
+
+
+def test_equations_plain_and_latex(capsys):
+    out, _ = run_cli(["equations", "paper-9dof"], capsys)
+    assert "q1 = varphi_x" in out and "Q9 (varphi_y2)" in out
+    out, _ = run_cli(["equations", "paper-9dof", "--latex", "--symbolic", "bodies.body.cog.y"], capsys)
+    assert "e_{y}" in out and "k_{111}" not in out
+
+
+def test_preset_writes_an_editable_file(tmp_path, capsys):
+    target = tmp_path / "coach.toml"
+    run_cli(["preset", "paper-9dof", "-o", str(target)], capsys)
+    assert load_vehicle(target) == preset("paper-9dof")
+    out, _ = run_cli(["preset", "--list"], capsys)
+    assert out.split() == ["paper-9dof", "paper-9dof-asymmetric", "road-2axle"]
+
+
+def test_unknown_preset_is_bad_input(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["preset", "tram"])
+    assert exc.value.code == 2 and "unknown preset 'tram'" in capsys.readouterr().err
+
+
+def test_mode_plot_is_a_png(tmp_path, capsys):
+    target = tmp_path / "modes.png"
+    run_cli(["modes", "road-2axle", "--plot", str(target)], capsys)
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and target.stat().st_size > 20_000
