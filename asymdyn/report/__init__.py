@@ -1,0 +1,1 @@
+"""Views: plots and reports drawn from result objects."""

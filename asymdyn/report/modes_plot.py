@@ -1,0 +1,95 @@
+"""Mode-shape pictures: each mode drawn as the deformed plates and springs.
+
+Plotting only draws results (:class:`asymdyn.vehicle.modal.Modes`); it computes
+nothing but the picture's geometry.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from asymdyn.vehicle.assemble import System  # noqa: E402
+from asymdyn.vehicle.modal import Modes  # noqa: E402
+from asymdyn.vehicle.model import GROUND  # noqa: E402
+
+
+def _levels(vehicle) -> dict[str, int]:
+    """Drawing level of each body: 1 above the ground, one more per body below it."""
+    level = {GROUND: 0}
+    for _ in vehicle.bodies:
+        for link in vehicle.springs:
+            if link.lower in level:
+                level[link.upper] = max(level.get(link.upper, 0), level[link.lower] + 1)
+    return level
+
+
+def _outline(vehicle, body) -> np.ndarray:
+    pts = [link.at for link in (*vehicle.springs, *vehicle.dampers) if body.name in (link.upper, link.lower)]
+    pts = np.array(pts + [body.cog])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = np.maximum(0.12 * (hi - lo), 0.25)
+    (x0, y0), (x1, y1) = lo - pad, hi + pad
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]])
+
+
+def _displacement(system: System, shape: np.ndarray, body, pts: np.ndarray) -> np.ndarray:
+    get = lambda d: shape[system.coordinates.index(f"{body.name}.{d}")] if d in body.dofs else 0.0  # noqa: E731
+    return get("w") - (pts[:, 1] - body.cog[1]) * get("phix") + (pts[:, 0] - body.cog[0]) * get("phiy")
+
+
+def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3) -> Path:
+    """Draw every mode in 3D (undeformed grey, deformed in colour) and save a PNG.
+
+    The vertical axis shows body levels (not to scale) with the mode displacement
+    exaggerated; the title of each panel gives the frequency and the mode's name.
+    """
+    vehicle = system.vehicle
+    levels = _levels(vehicle)
+    outlines = {b.name: _outline(vehicle, b) for b in vehicle.bodies}
+    n = len(modes.omega)
+    rows = math.ceil(n / columns)
+    fig = plt.figure(figsize=(5.2 * columns, 3.6 * rows))
+    span = np.ptp(np.vstack(list(outlines.values())), axis=0)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i in range(n):
+        ax = fig.add_subplot(rows, columns, i + 1, projection="3d")
+        shape = modes.shapes[:, i]
+        peak = max(np.abs(_displacement(system, shape, b, outlines[b.name])).max() for b in vehicle.bodies) or 1.0
+        scale = 0.35 / peak
+        z = {}
+        for bi, b in enumerate(vehicle.bodies):
+            ring = outlines[b.name]
+            base = levels[b.name]
+            ax.plot(ring[:, 0], ring[:, 1], np.full(len(ring), base), color="0.75", lw=0.8, ls="--")
+            dz = base + scale * _displacement(system, shape, b, ring)
+            ax.plot(ring[:, 0], ring[:, 1], dz, color=colors[bi % len(colors)], lw=1.8, label=b.readable)
+            z[b.name] = lambda p, b=b, base=base: base + scale * _displacement(system, shape, b, np.atleast_2d(p))[0]
+        for link in vehicle.springs:
+            top = z[link.upper](link.at)
+            bottom = 0.0 if link.lower == GROUND else z[link.lower](link.at)
+            ax.plot([link.at[0]] * 2, [link.at[1]] * 2, [bottom, top], color="0.35", lw=0.9)
+        ax.set_title(f"{i + 1}: {modes.frequencies_hz[i]:.3g} Hz, {modes.names[i]}", fontsize=9)
+        ax.set_box_aspect((span[0], max(span[1], 0.25 * span[0]), 0.35 * span[0]))
+        ax.set_zticks(range(max(levels.values()) + 1))
+        ax.set_xlabel("x (m)", fontsize=7)
+        ax.set_ylabel("y (m)", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.view_init(elev=22, azim=-60)
+        if i == 0:
+            ax.legend(fontsize=6, loc="upper left")
+    fig.suptitle(f"{vehicle.name}: natural modes (undeformed dashed)", fontsize=11)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
