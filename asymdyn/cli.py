@@ -21,7 +21,7 @@ from asymdyn.vehicle.files import load_vehicle
 from asymdyn.vehicle.modal import Modes, group_coupling, modes
 from asymdyn.vehicle.static import StaticState, static_state
 
-out = Console(highlight=False)
+out = console = Console(highlight=False)
 out.width = max(out.width, 120)  # tables stay readable when piped (rich defaults to 80)
 err = Console(stderr=True, highlight=False)
 
@@ -35,6 +35,20 @@ def _vehicle(spec: str):
             )
         return load_vehicle(spec)
     return presets.preset(spec)
+
+
+def _scenario(spec: str):
+    """A scenario file, or the name of a built-in scenario."""
+    from asymdyn.vehicle import scenarios
+    from asymdyn.vehicle.excitation import load_scenario
+
+    if Path(spec).exists() or spec not in scenarios.scenario_names():
+        if not Path(spec).exists():
+            raise InputError(
+                "SCENARIO", f"{spec!r}: no such file, nor a built-in scenario ({', '.join(scenarios.scenario_names())})"
+            )
+        return load_scenario(spec)
+    return scenarios.builtin_scenario(spec)
 
 
 def _emit_json(doc: dict) -> None:
@@ -203,12 +217,70 @@ def equations_cmd(vehicle, latex, numeric, symbolic, notation):
     click.echo(eq.text(latex=latex))
 
 
+def _safety_table(a) -> Table:
+    table = Table(title=f"Running safety (EN 14363 unloading limit dQ/Q0 <= {a.limit:g})")
+    for col in ("wheel", "Q0 (kN)", "Qmin (kN)", "Qmax (kN)", "dQ/Q0", "t worst (s)", "s worst (m)", "contact"):
+        table.add_column(col, justify="left" if col == "wheel" else "right")
+    for w in a.wheels:
+        contact = f"lost at {w.t_contact_lost_s:.3f} s" if w.contact_lost else "kept"
+        table.add_row(w.name, f"{w.static_load_n / 1e3:.2f}", f"{w.min_load_n / 1e3:.2f}", f"{w.max_load_n / 1e3:.2f}",
+                      f"{w.max_unloading_ratio:.3f}", f"{w.t_worst_s:.3f}", f"{w.s_worst_m:.2f}", contact)
+    return table
+
+
+def _verdict(a) -> str:
+    worst = a.critical
+    text = (f"max dQ/Q0 = {a.max_unloading_ratio:.3f} at wheel {worst.name} "
+            f"(t = {worst.t_worst_s:.3f} s, s = {worst.s_worst_m:.2f} m), limit {a.limit:g}: ")
+    if a.contact_lost:
+        return text + f"UNSAFE, wheel contact lost (linear model not valid after {a.valid_until_s:.3f} s)"
+    return text + ("SAFE" if a.safe else "UNSAFE")
+
+
+@cli.command("simulate")
+@click.argument("vehicle")
+@click.argument("scenario")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--out", "out_file", type=click.Path(dir_okay=False), help="write the time histories to netCDF")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw profiles, wheel loads, accelerations to a PNG")
+@click.option("--limit", type=float, default=None, help="unloading-ratio limit (default 0.6, EN 14363)")
+def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit):
+    """Response to track or road irregularities: wheel loads and safety verdict.
+
+    SCENARIO is a scenario TOML file or a built-in one (bump-left, twist).
+    """
+    from asymdyn.vehicle.response import simulate
+
+    v = _vehicle(vehicle)
+    sc = _scenario(scenario)
+    with err.status("simulating ..."):
+        r = simulate(v, sc, limit=limit)
+    if out_file:
+        r.to_netcdf(out_file)
+        err.print(f"wrote {out_file}")
+    if plot:
+        from asymdyn.report.response_plot import plot_response
+
+        plot_response(r, plot)
+        err.print(f"wrote {plot}")
+    if as_json:
+        _emit_json(r.assessment.document())
+        return
+    console.print(_safety_table(r.assessment))
+    console.print(_verdict(r.assessment))
+
+
 @cli.command("run")
 @click.argument("vehicle", required=False, default=presets.DEFAULT)
-def run_cmd(vehicle):
-    """The main job on a vehicle (default: the asymmetric 9-DOF coach):
-    modes, groups, what couples them, static wheel loads."""
+@click.argument("scenario", required=False, default="bump-left")
+def run_cmd(vehicle, scenario):
+    """The main job on a vehicle (default: the asymmetric 9-DOF coach) and a scenario
+    (default: a bump under the left wheels): modes, groups, what couples them, static
+    wheel loads, the response and its safety verdict."""
+    from asymdyn.vehicle.response import simulate
+
     v = _vehicle(vehicle)
+    sc = _scenario(scenario)
     system = assemble(v)
     m = modes(system)
     st = static_state(v, system)
@@ -222,6 +294,10 @@ def run_cmd(vehicle):
     elif len(m.groups) == 1:
         out.print("All coordinates are coupled: the vehicle's asymmetries join every group.")
     out.print(_static_table(st))
+    r = simulate(v, sc)
+    out.print(f"Response: {sc.left.shape} left / {sc.right.shape} right at {sc.speed * 3.6:.0f} km/h")
+    out.print(_safety_table(r.assessment))
+    out.print(_verdict(r.assessment))
 
 
 def main(argv=None) -> None:

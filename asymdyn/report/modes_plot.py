@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from asymdyn.vehicle.assemble import System  # noqa: E402
+from asymdyn.vehicle.assemble import System, point_rows  # noqa: E402
 from asymdyn.vehicle.modal import Modes  # noqa: E402
 from asymdyn.vehicle.model import GROUND  # noqa: E402
 
@@ -40,8 +40,7 @@ def _outline(vehicle, body) -> np.ndarray:
 
 
 def _displacement(system: System, shape: np.ndarray, body, pts: np.ndarray) -> np.ndarray:
-    get = lambda d: shape[system.coordinates.index(f"{body.name}.{d}")] if d in body.dofs else 0.0  # noqa: E731
-    return get("w") - (pts[:, 1] - body.cog[1]) * get("phix") + (pts[:, 0] - body.cog[0]) * get("phiy")
+    return point_rows(system, [(body.name, p) for p in np.atleast_2d(pts)]) @ shape
 
 
 def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3) -> Path:

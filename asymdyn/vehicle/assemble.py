@@ -256,3 +256,32 @@ def assemble(vehicle: Vehicle) -> System:
         spring_support=s_idx,
         damper_support=d_idx,
     )
+
+
+def point_rows(system: System, points) -> np.ndarray:
+    """Rows e with ``u = e . q``: the vertical displacement of points of bodies.
+
+    Parameters
+    ----------
+    points : sequence of (body name, (X, Y))
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> s = assemble(preset("paper-9dof"))
+    >>> e = point_rows(s, [("body", (8.0, 1.2))])
+    >>> dict(zip(s.coordinates[:3], e[0, :3].tolist()))     # u = w - Y phix + X phiy
+    {'body.phix': -1.2, 'body.phiy': 8.0, 'body.w': 1.0}
+    """
+    rows = np.zeros((len(points), system.n))
+    for i, (body_name, at) in enumerate(points):
+        try:
+            body = system.vehicle.body(body_name)
+        except KeyError:
+            names = [b.name for b in system.vehicle.bodies]
+            raise InputError(f"output.points[{i}].body", f"no body named {body_name!r}; bodies are {names}") from None
+        lever = (at[0] - body.cog[0], at[1] - body.cog[1])
+        for dof, value in (("w", 1.0), ("phix", -lever[1]), ("phiy", lever[0])):
+            if dof in body.dofs:
+                rows[i, system.coordinates.index(f"{body.name}.{dof}")] = value
+    return rows

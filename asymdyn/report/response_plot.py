@@ -1,0 +1,65 @@
+"""Response pictures: profiles under each side, wheel loads with Q0 and the limit, body
+accelerations. Draws a :class:`asymdyn.vehicle.response.Response`, computes nothing."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def plot_response(response, path: str | Path) -> Path:
+    """Three panels: track profiles, wheel loads against time, body accelerations."""
+    ds = response.dataset
+    sc = response.scenario
+    a = response.assessment
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10))
+    s = np.linspace(float(ds.s_support.min()), float(ds.s_support.max()), 4000)
+    ax = axes[0]
+    ax.plot(s, 1e3 * sc.left.elevation(s), label="left (Y > 0)")
+    ax.plot(s, 1e3 * sc.right.elevation(s), label="right (Y < 0)", ls="--")
+    ax.set_xlabel("track position s (m)")
+    ax.set_ylabel("profile z (mm)")
+    ax.set_title(f"{ds.attrs['vehicle']} at {sc.speed * 3.6:.0f} km/h")
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    t = ds.time.values
+    for j, name in enumerate(ds.wheel.values):
+        line, = ax.plot(t, ds.wheel_load.values[:, j] / 1e3, lw=1, label=str(name))
+        Q0 = float(ds.static_wheel_load.values[j])
+        ax.axhline(Q0 / 1e3, color=line.get_color(), lw=0.5, ls=":")
+    Qmin = min(w.static_load_n for w in a.wheels)
+    ax.axhline((1 - a.limit) * Qmin / 1e3, color="red", lw=1.2, ls="--",
+               label=f"dQ/Q0 = {a.limit:g} (lowest Q0)")
+    ax.axhline(0, color="black", lw=0.8)
+    verdict = "safe" if a.safe else ("CONTACT LOST" if a.contact_lost else "UNSAFE")
+    ax.set_title(f"wheel loads: max dQ/Q0 = {a.max_unloading_ratio:.3f} at {a.critical.name} "
+                 f"(limit {a.limit:g}): {verdict}")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("Q (kN)")
+    ax.legend(fontsize=7, ncol=5)
+    ax = axes[2]
+    if ds.sizes["point"]:
+        for p in ds.point.values:
+            ax.plot(t, ds.point_acceleration.sel(point=p).values, lw=1, label=str(p))
+        ax.set_ylabel("vertical acceleration (m/s^2)")
+    else:
+        for c in ds.coordinate.values:
+            if str(c).endswith(".w"):
+                ax.plot(t, ds.qdd.sel(coordinate=c).values, lw=1, label=str(c))
+        ax.set_ylabel("heave acceleration (m/s^2)")
+    ax.set_xlabel("time (s)")
+    ax.set_title("body accelerations")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
