@@ -217,6 +217,51 @@ def equations_cmd(vehicle, latex, numeric, symbolic, notation):
     click.echo(eq.text(latex=latex))
 
 
+@cli.command("laplace")
+@click.argument("vehicle")
+@click.option("--json", "as_json", is_flag=True, help="print JSON")
+def laplace_cmd(vehicle, as_json):
+    """The paper's analytic route for the undamped vehicle: D(p) coefficients, natural
+    frequencies with multiplicity, and the partial-fraction table L_ji,k (eqs. 15-26)."""
+    from asymdyn.vehicle.laplace import characteristic_polynomial, partial_fractions
+
+    v = _vehicle(vehicle).undamped()
+    with err.status("exact characteristic polynomial and partial fractions (SymPy) ..."):
+        cp = characteristic_polynomial(v)
+        pf = partial_fractions(v)
+    rows = pf.table()
+    if as_json:
+        _emit_json({
+            "coordinates": list(pf.coordinates),
+            "C_A": str(cp.C_A),
+            "coefficients_p2": [str(c) for c in cp.coefficients],
+            "omega_rad_s": pf.omega.tolist(),
+            "multiplicity": pf.multiplicity.tolist(),
+            "L": [{"j": j, "i": i, "k": k, "omega_rad_s": w, "L": L} for j, i, k, w, L in rows],
+        })
+        return
+    out.print(f"D(p) = C_A * sum A_2(n-i) p^2(n-i), C_A = det(E + S) = {cp.C_A} = {float(cp.C_A):.12g}")
+    table = Table(title="Coefficients A_2(n-i) of D(p)/C_A (exact; highest power first)")
+    table.add_column("power of p", justify="right")
+    table.add_column("A (float)", justify="right")
+    n = len(cp.coefficients) - 1
+    for i, a in enumerate(cp.coefficients):
+        table.add_row(f"p^{2 * (n - i)}", f"{float(a):.12e}")
+    out.print(table)
+    table = Table(title="Natural frequencies: roots of the frequency equation (eq. 19)")
+    for col in ("k", "omega_k (rad/s)", "f (Hz)", "multiplicity"):
+        table.add_column(col, justify="right")
+    for k, (w, m) in enumerate(zip(pf.omega, pf.multiplicity)):
+        table.add_row(str(k + 1), f"{w:.10f}", f"{w / (2 * np.pi):.10f}", str(m))
+    out.print(table)
+    table = Table(title="Partial fractions D_ji/D = sum_k L_ji,k / (p^2 + omega_k^2), non-zero L (eq. 20)")
+    for col in ("j (response)", "i (force)", "k", "L_ji,k"):
+        table.add_column(col, justify="left" if col.startswith(("j", "i")) else "right")
+    for j, i, k, w, L in rows:
+        table.add_row(j, i, str(k), f"{L:.9e}")
+    out.print(table)
+
+
 def _safety_table(a) -> Table:
     table = Table(title=f"Running safety (EN 14363 unloading limit dQ/Q0 <= {a.limit:g})")
     for col in ("wheel", "Q0 (kN)", "Qmin (kN)", "Qmax (kN)", "dQ/Q0", "t worst (s)", "s worst (m)", "contact"):

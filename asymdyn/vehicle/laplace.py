@@ -93,3 +93,149 @@ def characteristic_polynomial(vehicle: Vehicle) -> CharacteristicPolynomial:
     cp = A.charpoly(lam)
     poly = sp.Poly(sp.expand((-1) ** n * cp.as_expr().subs(lam, -lam)), lam)
     return CharacteristicPolynomial(poly, sp.nsimplify(C_A))
+
+
+def _exact_matrices(vehicle: Vehicle) -> tuple[sp.Matrix, sp.Matrix]:
+    params = Parameters.of(vehicle)
+    values = np.array([exact(x) for x in params.values], dtype=object)
+    mats = assemble_batch(vehicle, values[None])
+    return sp.Matrix(mats.M[0]), sp.Matrix(mats.K[0])
+
+
+def adjugate_polynomial(X: sp.Matrix) -> tuple[list[sp.Matrix], list]:
+    """``adj(lambda I + X) = sum_k B_k lambda^(n-1-k)`` and ``det(lambda I + X)`` coefficients,
+    exactly, by the Faddeev-LeVerrier recurrence (n matrix products, no determinants).
+
+    Returns ``(B, c)`` with ``B[0] = I`` (highest power first) and ``c`` the
+    coefficients of the monic determinant, highest power first.
+    """
+    n = X.rows
+    Y = -X  # det(lambda I - Y) with Y = -X
+    I = sp.eye(n)
+    B, c = [], [sp.Integer(1)]
+    Mk = sp.zeros(n, n)
+    for k in range(1, n + 1):
+        Mk = Y * Mk + c[-1] * I
+        B.append(Mk)
+        c.append(-(Y * Mk).trace() / k)
+    return B, c
+
+
+@dataclass(frozen=True, eq=False)
+class PartialFractions:
+    """The paper's partial fractions (eqs. 20-26) of the transfer matrix.
+
+    ``[(E + S) p^2 + K]^-1 = sum_k L[k] / (p^2 + omega_k^2)``, so that
+    ``D_ji(p)/D(p) = sum_k L[k, j, i] / (p^2 + omega_k^2)`` (the cofactor sign of
+    eq. 14 is inside). A repeated frequency (multiplicity m) is one simple pole of the
+    transfer matrix -- its cofactors share the factor (p^2 + omega^2)^(m-1) -- so it has
+    one L term: ``L = m D_ji^(m-1)(lambda_k) / D^(m)(lambda_k)`` (derivatives in lambda = p^2).
+
+    Attributes
+    ----------
+    coordinates : tuple of str
+    omega : ndarray (K,)
+        Distinct natural frequencies, rad/s, ascending.
+    multiplicity : ndarray (K,)
+    L : ndarray (K, n, n)
+    D : ndarray (n,)
+        Diagonal of the paper's normalising matrix, ``F = D Q``.
+    """
+
+    coordinates: tuple[str, ...]
+    omega: np.ndarray
+    multiplicity: np.ndarray
+    L: np.ndarray
+    D: np.ndarray
+
+    def table(self, tol: float = 1e-12) -> list[tuple[str, str, int, float, float]]:
+        """Rows (j, i, k, omega_k, L_ji,k) for the non-zero coefficients."""
+        rows = []
+        scale = np.abs(self.L).max()
+        for k in range(len(self.omega)):
+            for j, i in zip(*np.nonzero(np.abs(self.L[k]) > tol * scale)):
+                rows.append((self.coordinates[j], self.coordinates[i], k + 1, float(self.omega[k]), float(self.L[k, j, i])))
+        return rows
+
+
+def partial_fractions(vehicle: Vehicle, digits: int = 40) -> PartialFractions:
+    """Partial fractions of the undamped vehicle's transfer matrix, exact coefficients,
+    evaluated at the roots in `digits`-digit arithmetic.
+
+    Examples
+    --------
+    >>> from asymdyn import vehicle_from_dict
+    >>> v = vehicle_from_dict({"bodies": {"box": {"mass": 2, "dofs": ["w"]}},
+    ...     "springs": [{"upper": "box", "lower": "ground", "at": [0, 0], "k": 50}]})
+    >>> pf = partial_fractions(v)
+    >>> pf.omega.tolist(), pf.L[:, 0, 0].tolist()      # 1/(p^2 + 25)
+    ([5.0], [1.0])
+    """
+    import mpmath
+
+    M, K = _exact_matrices(vehicle.undamped())
+    n = M.rows
+    Dn = [1 / M[i, i] for i in range(n)]
+    Minv = M.inv()
+    B, c = adjugate_polynomial(Minv * K)
+    # [(E+S) lambda + K_n]^-1 = (M lambda + K)^-1 D^-1 = adj(lambda I + M^-1 K) M^-1 D^-1 / det(...)
+    Z = Minv * sp.diag(*[M[i, i] for i in range(n)])
+    N = [Bk * Z for Bk in B]  # numerator coefficients, highest power first (degree n-1)
+    poly = sp.Poly(c, lam)
+    omegas, mults, Ls = [], [], []
+    with mpmath.workdps(digits):
+        Nmp = [mpmath.matrix(Nk.tolist()) for Nk in N]
+        for factor, m in sp.sqf_list(poly)[1]:
+            for root in sp.Poly(factor, lam).nroots(n=digits, maxsteps=500):
+                lk = mpmath.mpf(str(sp.re(root)))
+                num = mpmath.matrix(n, n)
+                for idx, Nk in enumerate(Nmp):  # (m-1)-th derivative of the numerator at lambda_k
+                    power = n - 1 - idx
+                    if power >= m - 1:
+                        num += mpmath.ff(power, m - 1) * lk ** (power - (m - 1)) * Nk
+                den = sum(mpmath.ff(n - i, m) * lk ** (n - i - m) * mpmath.mpf(str(ci))
+                          for i, ci in enumerate(c) if n - i >= m)
+                omegas.append(float(mpmath.sqrt(-lk)))
+                mults.append(m)
+                Ls.append(np.array((m * num / den).tolist(), dtype=float))
+    order = np.argsort(omegas)
+    return PartialFractions(
+        coordinates=vehicle.coordinates,
+        omega=np.array(omegas)[order],
+        multiplicity=np.array(mults)[order],
+        L=np.array(Ls)[order],
+        D=np.array([float(x) for x in Dn]),
+    )
+
+
+def convolution_response(pf: PartialFractions, t: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """The paper's eq. (27): q_j(t) = sum_i sum_k L_ji,k / omega_k int_0^t F_i(tau) sin omega_k (t - tau) dtau.
+
+    ``F = D Q``, taken linear between the samples; each integral is evaluated in closed
+    form segment by segment and accumulated with a cumulative sum (zero initial
+    conditions, as in the paper's Laplace transform).
+
+    Parameters
+    ----------
+    pf : PartialFractions
+    t : ndarray (N,), uniformly spaced from 0
+    Q : ndarray (N, n)
+        Generalized forces at t.
+
+    Returns
+    -------
+    ndarray (N, n)
+    """
+    from asymdyn.vehicle.response import _phi
+
+    F = Q * pf.D
+    dt = float(t[1] - t[0])
+    q = np.zeros_like(F)
+    for k, w in enumerate(pf.omega):
+        y = F @ pf.L[k].T  # the forcing of partial fraction k, still linear between samples
+        x = -1j * w * dt
+        p1, p2 = _phi(np.array([x]))
+        seg = np.exp(-1j * w * t[:-1])[:, None] * dt * (y[:-1] * p2[0] + y[1:] * (p1[0] - p2[0]))
+        J = np.vstack([np.zeros((1, y.shape[1])), np.cumsum(seg, axis=0)])
+        q += (np.exp(1j * w * t)[:, None] * J).imag / w
+    return q
