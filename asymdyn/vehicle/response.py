@@ -97,8 +97,7 @@ def foh_response(system: System, t: np.ndarray, h: np.ndarray, hd: np.ndarray,
     dt = float(t[1] - t[0]) if N > 1 else 1.0
     q0 = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float)
     qd0 = np.zeros(n) if qd0 is None else np.asarray(qd0, dtype=float)
-    q = np.zeros((N, n))
-    qd = np.zeros((N, n))
+    blocks = []
     for idx in _blocks(system):
         M = system.M[np.ix_(idx, idx)]
         C = system.C[np.ix_(idx, idx)]
@@ -108,26 +107,97 @@ def foh_response(system: System, t: np.ndarray, h: np.ndarray, hd: np.ndarray,
         Mi = np.linalg.inv(M)
         A = np.block([[np.zeros((m, m)), Mi], [-K, -C @ Mi]])
         B = np.vstack([Mi @ Bc, Bk - C @ Mi @ Bc])
+        x0 = np.concatenate([q0[idx], M @ qd0[idx] - Bc @ h[0]])
+        blocks.append((idx, m, Mi, Bc, _ModalFilter(A, B, x0, h[0], dt)))
+    Minv = np.linalg.inv(system.M)
+    # coordinate-major storage: each chunk is written as contiguous rows; returned as .T views
+    q, qd, qdd = (np.empty((n, N)) for _ in range(3))
+    for k0 in range(0, N, CHUNK):  # chunks of time, not time steps: each pass is vectorised
+        hc = np.ascontiguousarray(h[k0:k0 + CHUNK].T)
+        qc, qdc = np.empty((n, hc.shape[1])), np.empty((n, hc.shape[1]))
+        for idx, m, Mi, Bc, filt in blocks:
+            x = filt.run(hc)
+            qc[idx] = x[:m]
+            qdc[idx] = Mi @ (x[m:] + Bc @ hc)
+        q[:, k0:k0 + CHUNK] = qc
+        qd[:, k0:k0 + CHUNK] = qdc
+        forces = system.B_k @ hc + system.B_c @ hd[k0:k0 + CHUNK].T - system.C @ qdc - system.K @ qc
+        qdd[:, k0:k0 + CHUNK] = Minv @ forces
+    return StateResponse(t, q.T, qd.T, qdd.T)
+
+
+class _ModalFilter:
+    """x' = A x + B h, h linear between samples, integrated exactly chunk by chunk.
+
+    Complex modes come in conjugate pairs: only the upper one of each pair is run, in
+    real arithmetic -- ``z = (b_now + b_prev q^-1) / (1 - E q^-1) r`` is rewritten with
+    the real denominator ``(1 - E q^-1)(1 - conj(E) q^-1)`` and the numerator
+    ``P = (b_now + b_prev q^-1)(1 - conj(E) q^-1)``, so that each mode costs two real
+    ``lfilter`` passes; real eigenvalues (overdamped modes) take one. The initial
+    state is the filters' past: ``z[-1] = (z0 - b_now r[0]) / E``, inputs at rest.
+    Time runs in chunks (filter states carried over) so that every temporary array
+    stays small: the work is bound by memory traffic, not arithmetic.
+    """
+
+    def __init__(self, A: np.ndarray, B: np.ndarray, x0: np.ndarray, h0: np.ndarray, dt: float):
         lam, V = np.linalg.eig(A)
         W = np.linalg.inv(V)
-        r = h @ (W @ B).T  # (N, 2m) modal inputs
-        x0 = np.concatenate([q0[idx], M @ qd0[idx] - Bc @ h[0]])
         z0 = W @ x0
+        tol = 1e-9 * np.abs(lam).max()
+        self.pair = np.nonzero(lam.imag > tol)[0]
+        self.real = np.nonzero(np.abs(lam.imag) <= tol)[0]
         E = np.exp(lam * dt)
         p1, p2 = _phi(lam * dt)
-        b_now, b_prev = dt * p2, dt * (p1 - p2)  # weights of r[k+1] and r[k]
-        z = np.empty((N, 2 * m), dtype=complex)
-        z[0] = z0
-        if N > 1:
-            for i in range(2 * m):  # one compiled filter per mode, all time steps at once
-                zi = [E[i] * z0[i] + b_prev[i] * r[0, i]]
-                z[1:, i], _ = scipy.signal.lfilter([b_now[i], b_prev[i]], [1.0, -E[i]], r[1:, i], zi=zi)
-        x = (z @ V.T).real
-        q[:, idx] = x[:, :m]
-        qd[:, idx] = (x[:, m:] + h @ Bc.T) @ Mi.T
-    rhs = h @ system.B_k.T + hd @ system.B_c.T - qd @ system.C.T - q @ system.K.T
-    qdd = np.linalg.solve(system.M, rhs.T).T
-    return StateResponse(t, q, qd, qdd)
+        bn, bp = dt * p2, dt * (p1 - p2)  # weights of r[k+1] and r[k]
+        WB = W @ B
+        z_past = (z0 - bn * (WB @ h0)) / E
+        pr = self.pair
+        self.Wr, self.Wi = np.ascontiguousarray(WB[pr].real), np.ascontiguousarray(WB[pr].imag)
+        self.V2r, self.V2i = np.ascontiguousarray(2 * V[:, pr].real), np.ascontiguousarray(2 * V[:, pr].imag)
+        self.den, self.state = [], []
+        num = np.zeros((len(pr), 3), dtype=complex)
+        for j, i in enumerate(pr):
+            den = np.array([1.0, -2 * E[i].real, abs(E[i]) ** 2])
+            num[j] = [bn[i], bp[i] - np.conj(E[i]) * bn[i], -np.conj(E[i]) * bp[i]]
+            past = [z_past[i], z_past[i] / E[i]]  # the free response: past outputs, inputs at rest
+            self.den.append(den)
+            self.state.append(np.stack([scipy.signal.lfiltic([1.0], den, [x.real for x in past]),
+                                        scipy.signal.lfiltic([1.0], den, [x.imag for x in past])]))
+        self.num_r, self.num_i = num.real[:, :, None], num.imag[:, :, None]
+        self.history = np.zeros((2, len(pr), 2))  # last two samples of (Re r, Im r)
+        rl = self.real
+        self.Wx = np.ascontiguousarray(WB[rl].real)
+        self.Vx = np.ascontiguousarray(V[:, rl].real)
+        self.real_filters = [(np.array([bn[i].real, bp[i].real]), np.array([1.0, -E[i].real])) for i in rl]
+        self.real_states = [scipy.signal.lfiltic(b, a, [z_past[i].real]) for (b, a), i in zip(self.real_filters, rl)]
+
+    def run(self, hc: np.ndarray) -> np.ndarray:
+        """The state over one chunk of inputs hc (n_supports x L), as (2m x L)."""
+        out = np.zeros((self.V2r.shape[0] if len(self.pair) else self.Vx.shape[0], hc.shape[1]))
+        if len(self.pair):
+            L = hc.shape[1]
+            Gr = np.concatenate([self.history[0], self.Wr @ hc], axis=1)  # with the two samples before
+            Gi = np.concatenate([self.history[1], self.Wi @ hc], axis=1)
+            self.history = np.stack([Gr[:, -2:], Gi[:, -2:]])
+            # the numerator P (3 taps, complex) for all modes at once, in real arithmetic
+            U = np.zeros((len(self.pair), 2, L))
+            for tap in range(3):
+                gr, gi = Gr[:, 2 - tap:2 - tap + L], Gi[:, 2 - tap:2 - tap + L]
+                pr, pi = self.num_r[:, tap], self.num_i[:, tap]
+                U[:, 0] += pr * gr - pi * gi
+                U[:, 1] += pr * gi + pi * gr
+            for j in range(len(self.pair)):  # the real denominator, one compiled pass a mode
+                U[j], self.state[j] = scipy.signal.lfilter([1.0], self.den[j], U[j], axis=1, zi=self.state[j])
+            out += self.V2r @ U[:, 0] - self.V2i @ U[:, 1]  # x = 2 Re(V z)
+        if len(self.real):
+            G = self.Wx @ hc
+            for j, (b, a) in enumerate(self.real_filters):
+                G[j], self.real_states[j] = scipy.signal.lfilter(b, a, G[j], zi=self.real_states[j])
+            out += self.Vx @ G
+        return out
+
+
+CHUNK = 8192  # time samples per pass: temporaries of ~9 x 8192 doubles stay in cache
 
 
 def check_time_step(system: System, dt: float, samples_per_period: int = 8) -> None:
