@@ -310,6 +310,14 @@ class _Random(_Sampled):
         """One-sided PSD of this side's profile, m^2/(cycles/m), at n (cycles/m)."""
         raise NotImplementedError
 
+    def cross_spectrum(self, n) -> np.ndarray:
+        """One-sided cross-spectral matrix of (left, right), m^2/(cycles/m), (F, 2, 2)."""
+        raise NotImplementedError
+
+    def band(self, n) -> np.ndarray:
+        n = np.asarray(n, dtype=float)
+        return (n >= 1 / self.wavelength_max) & (n <= 1 / self.wavelength_min)
+
 
 def _one_sided_amplitude(G, dn, band):
     return np.where(band, np.sqrt(2 * np.where(band, G, 0.0) * dn), 0.0)
@@ -336,6 +344,11 @@ class ISO8608(_Random):
     def coherence(self, n):
         return self.coherence_nc**2 / (self.coherence_nc**2 + np.asarray(n) ** 2)
 
+    def cross_spectrum(self, n):
+        G = self.psd(n) * self.band(n)
+        g = self.coherence(n) * G
+        return np.stack([np.stack([G, g], -1), np.stack([g, G], -1)], -2)
+
     def _amplitudes(self, n, dn, band, phases):
         A = _one_sided_amplitude(self.psd(n), dn, band)
         g = self.coherence(n)
@@ -360,6 +373,13 @@ class _Rail(_Random):
         omega = 2 * np.pi * np.asarray(n, dtype=float)
         per_rad = self.psd_level(omega) + self.half_gauge**2 * self.psd_cross_angle(omega)
         return 2 * np.pi * per_rad  # S(n) = 2 pi S(Omega)
+
+    def cross_spectrum(self, n):
+        omega = 2 * np.pi * np.asarray(n, dtype=float)
+        lv = 2 * np.pi * self.psd_level(omega) * self.band(n)
+        cr = 2 * np.pi * self.half_gauge**2 * self.psd_cross_angle(omega) * self.band(n)
+        same, other = lv + cr, lv - cr  # left/right = level +- b * angle, independent
+        return np.stack([np.stack([same, other], -1), np.stack([other, same], -1)], -2)
 
     def _amplitudes(self, n, dn, band, phases):
         omega = 2 * np.pi * n

@@ -1,0 +1,144 @@
+"""Ride comfort from body accelerations: ISO 2631-1 / ISO 8041 frequency weightings,
+weighted RMS, and the Sperling ride index Wz (SPEC A.6).
+
+The weightings are the standards' analogue filters, a cascade of
+band-limiting high-pass (f1) and low-pass (f2), acceleration-velocity transition
+(f3, f4, Q4) and upward step (f5, Q5, f6, Q6), gain K:
+
+    H_h = 1 / (1 + sqrt2 w1/s + (w1/s)^2)         H_l = 1 / (1 + sqrt2 s/w2 + (s/w2)^2)
+    H_t = (1 + s/w3) / (1 + s/(Q4 w4) + (s/w4)^2)
+    H_s = (1 + s/(Q5 w5) + (s/w5)^2) / (1 + s/(Q6 w6) + (s/w6)^2) * (w5/w6)^2
+
+They are applied in the frequency domain (exact magnitude and phase at every FFT
+line), so no discretisation of the filters enters the weighted RMS.
+``phonometry`` implements the same filters but needs Python >= 3.13; the tests check
+these against the published table of ISO 2631-1 instead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Weighting:
+    """Parameters of one ISO 8041 weighting (Hz; None: stage absent)."""
+
+    name: str
+    f1: float
+    f2: float
+    f3: float | None
+    f4: float | None
+    Q4: float | None
+    f5: float | None = None
+    Q5: float | None = None
+    f6: float | None = None
+    Q6: float | None = None
+    K: float = 1.0
+
+    def response(self, f: np.ndarray) -> np.ndarray:
+        """Complex weighting H(j 2 pi f).
+
+        Examples
+        --------
+        >>> round(float(abs(WEIGHTINGS["Wk"].response(np.array([1.0]))[0])), 3)   # ISO 2631-1 Table 3
+        0.482
+        """
+        s = 2j * np.pi * np.asarray(f, dtype=float)
+        s = np.where(s == 0, 1e-300j, s)
+        w = lambda x: 2 * np.pi * x  # noqa: E731
+        H = 1 / (1 + np.sqrt(2) * w(self.f1) / s + (w(self.f1) / s) ** 2)
+        H = H / (1 + np.sqrt(2) * s / w(self.f2) + (s / w(self.f2)) ** 2)
+        if self.f4 is not None:
+            num = 1 + s / w(self.f3) if self.f3 is not None else 1.0
+            H = H * num / (1 + s / (self.Q4 * w(self.f4)) + (s / w(self.f4)) ** 2)
+        if self.f5 is not None:
+            H = H * (1 + s / (self.Q5 * w(self.f5)) + (s / w(self.f5)) ** 2) / (
+                1 + s / (self.Q6 * w(self.f6)) + (s / w(self.f6)) ** 2) * (self.f5 / self.f6) ** 2
+        return self.K * H
+
+
+WEIGHTINGS = {
+    # ISO 2631-1: vertical, seated (Wk); horizontal (Wd)
+    "Wk": Weighting("Wk", 0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),
+    "Wd": Weighting("Wd", 0.4, 100.0, 2.0, 2.0, 0.63),
+    # EN 12299 / ISO 2631-4: vertical on rail vehicles (Wb), as in ISO 8041
+    "Wb": Weighting("Wb", 0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.9, 4.0, 0.95, 1.024),
+}
+
+
+def weighted_acceleration(a: np.ndarray, dt: float, weighting: str = "Wk") -> np.ndarray:
+    """The frequency-weighted acceleration history (FFT, exact weighting at each line).
+
+    Parameters
+    ----------
+    a : ndarray (N,) or (N, k)
+        Acceleration, m/s^2, time along axis 0.
+    dt : float
+        Sample step, s.
+    weighting : {"Wk", "Wd", "Wb"}
+    """
+    if weighting not in WEIGHTINGS:
+        from asymdyn.errors import InputError
+
+        raise InputError("weighting", f"expected one of {list(WEIGHTINGS)}, got {weighting!r}")
+    a = np.asarray(a, dtype=float)
+    N = a.shape[0]
+    f = np.fft.rfftfreq(N, dt)
+    H = WEIGHTINGS[weighting].response(f)
+    H[0] = 0.0  # the high-pass removes the mean
+    shape = (-1,) + (1,) * (a.ndim - 1)
+    return np.fft.irfft(np.fft.rfft(a, axis=0) * H.reshape(shape), n=N, axis=0)
+
+
+def weighted_rms(a: np.ndarray, dt: float, weighting: str = "Wk") -> np.ndarray:
+    """ISO 2631-1 weighted RMS acceleration a_w, m/s^2 (per column).
+
+    Examples
+    --------
+    >>> t = np.arange(0, 100, 0.001)
+    >>> a = np.sin(2 * np.pi * 4.0 * t)                  # 1 m/s^2 amplitude at 4 Hz
+    >>> round(float(weighted_rms(a, 0.001, "Wk")), 3)    # = 0.967 / sqrt(2)
+    0.684
+    """
+    aw = weighted_acceleration(a, dt, weighting)
+    return np.sqrt(np.mean(aw**2, axis=0))
+
+
+def sperling_factor(f: np.ndarray, direction: str = "vertical") -> np.ndarray:
+    """Sperling's frequency correction F(f): vertical 0.325 f^2 (f < 5.9 Hz),
+    400/f^2 (5.9-20 Hz), 1 above 20 Hz; lateral 0.8 f^2, 650/f^2, 1."""
+    f = np.asarray(f, dtype=float)
+    lo, hi = (0.325, 400.0) if direction == "vertical" else (0.8, 650.0)
+    return np.where(f < 5.9, lo * f**2, np.where(f <= 20.0, hi / f**2, 1.0))
+
+
+def sperling_index(a: np.ndarray, dt: float, direction: str = "vertical", f_min: float = 0.5,
+                   f_max: float = 30.0) -> np.ndarray:
+    """Sperling ride index Wz of an acceleration history (per column).
+
+    Each spectral line of amplitude b_i (cm/s^2) at f_i contributes
+    ``Wz_i = 0.896 (b_i^3 F(f_i) / f_i)^(1/10)`` and ``Wz = (sum Wz_i^10)^(1/10)``
+    (scale: 1 just noticeable, 2.5 pronounced but not unpleasant, 3 strong,
+    tolerable, 4 extremely unpleasant).
+
+    Examples
+    --------
+    >>> t = np.arange(0, 20, 0.001)
+    >>> a = 0.1 * np.sin(2 * np.pi * 1.0 * t)        # 10 cm/s^2 at 1 Hz
+    >>> round(float(sperling_index(a, 0.001)), 3)    # 0.896 (10^3 * 0.325 / 1)^0.1
+    1.598
+    """
+    a = np.asarray(a, dtype=float)
+    N = a.shape[0]
+    f = np.fft.rfftfreq(N, dt)
+    spec = np.fft.rfft(a, axis=0)
+    b = 2 * np.abs(spec) / N * 100.0  # one-sided amplitude, cm/s^2
+    band = (f >= f_min) & (f <= f_max)
+    shape = (-1,) + (1,) * (a.ndim - 1)
+    F = sperling_factor(np.where(band, f, 1.0), direction).reshape(shape)
+    fs = np.where(band, f, 1.0).reshape(shape)
+    terms = np.where(band.reshape(shape), 0.896**10 * b**3 * F / fs, 0.0)
+    return np.sum(terms, axis=0) ** 0.1

@@ -1,0 +1,126 @@
+"""Frequency response: FRFs, steady-state amplitudes, response PSD and RMS (SPEC A.5).
+
+``q(omega) = H(omega) h(omega)`` with ``H = (K - omega^2 M + i omega C)^-1 (B_k + i omega B_c)``
+for the support displacements h. Running at speed v over a profile of wavenumber
+Omega (rad/m), the support at X sees ``h_j = z e^(i Omega X_j)`` at ``omega = Omega v``:
+the left and right profile FRFs sum the supports of their side with those phase
+delays. Outputs are linear in (q, h): coordinates, points, spring deflections, wheel
+loads.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from asymdyn.vehicle.assemble import System, point_rows
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Linear outputs y = Cq q + Cqd q' + Dh h + Dhd h' with their names and units."""
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    Cq: np.ndarray
+    Cqd: np.ndarray
+    Dh: np.ndarray
+    Dhd: np.ndarray
+
+
+def outputs(system: System, coordinates=True, points=(), wheels=True) -> Outputs:
+    """Coordinates, point displacements and dynamic wheel loads as linear outputs.
+
+    The dynamic wheel load ``Q - Q0 = -sum k delta - sum c delta'`` over the links
+    on each wheel (``delta = a . q - h``).
+    """
+    from asymdyn.vehicle.response import _selection, _wheel_matrices
+
+    n, ns = system.n, len(system.supports)
+    rows = []
+    if coordinates:
+        for i, c in enumerate(system.coordinates):
+            e = np.zeros(n)
+            e[i] = 1.0
+            rows.append((c, "m or rad", e, np.zeros(n), np.zeros(ns), np.zeros(ns)))
+    if points:
+        E = point_rows(system, points)
+        for (body, at), e in zip(points, E):
+            rows.append((f"{body}@{at[0]:g},{at[1]:g}", "m", e, np.zeros(n), np.zeros(ns), np.zeros(ns)))
+    if wheels:
+        names, Wk, Wc = _wheel_matrices(system)
+        Ss = _selection(system.spring_support, ns)
+        Sd = _selection(system.damper_support, ns)
+        for j, w in enumerate(names):
+            rows.append((f"wheel {w}", "N", -Wk[j] @ system.spring_influence, -Wc[j] @ system.damper_influence,
+                         Wk[j] @ Ss, Wc[j] @ Sd))
+    names, unit, Cq, Cqd, Dh, Dhd = zip(*rows)
+    return Outputs(tuple(names), tuple(unit), np.array(Cq), np.array(Cqd), np.array(Dh), np.array(Dhd))
+
+
+def frf(system: System, omega: np.ndarray, out: Outputs | None = None) -> np.ndarray:
+    """Frequency response functions from each support displacement, (F, n_out, n_supports).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from asymdyn import vehicle_from_dict, assemble
+    >>> v = vehicle_from_dict({"bodies": {"box": {"mass": 1, "dofs": ["w"]}},
+    ...     "springs": [{"upper": "box", "lower": "ground", "at": [0, 0], "k": 4}]})
+    >>> H = frf(assemble(v), np.array([0.0, 1.0]), outputs(assemble(v), wheels=False))
+    >>> np.round(H[:, 0, 0].real, 12).tolist()      # k / (k - m w^2)
+    [1.0, 1.333333333333]
+    """
+    out = out or outputs(system)
+    w = np.asarray(omega, dtype=float)[:, None, None]
+    Z = system.K - w**2 * system.M + 1j * w * system.C
+    Q = system.B_k + 1j * w * system.B_c
+    Hq = np.linalg.solve(Z, Q)
+    return (out.Cq + 1j * w * out.Cqd) @ Hq + out.Dh + 1j * w * out.Dhd
+
+
+def side_weights(system: System) -> np.ndarray:
+    """(n_supports, 2): share of the left and the right profile each support follows."""
+    Y = np.array([s.at[1] for s in system.supports])
+    wl = np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5))
+    return np.column_stack([wl, 1 - wl])
+
+
+def profile_frf(system: System, speed: float, wavenumber: np.ndarray, out: Outputs | None = None) -> np.ndarray:
+    """FRFs from the left and the right profile at a speed, (F, n_out, 2).
+
+    A harmonic profile ``z = Z e^(i Omega s)`` under one side gives the output
+    ``y = H[:, :, side] Z e^(i Omega v t)``: the supports of that side with the
+    axle delays ``e^(i Omega X)``.
+    """
+    Om = np.asarray(wavenumber, dtype=float)
+    H = frf(system, Om * speed, out)
+    X = np.array([s.at[0] for s in system.supports])
+    delay = np.exp(1j * Om[:, None] * X[None, :])  # (F, n_supports)
+    return H @ (delay[:, :, None] * side_weights(system)[None])
+
+
+def response_psd(system: System, speed: float, f: np.ndarray, S_side, out: Outputs | None = None) -> np.ndarray:
+    """One-sided PSD of every output against time frequency f (Hz) for random profiles.
+
+    Parameters
+    ----------
+    S_side : callable n -> (F, 2, 2)
+        Cross-spectral matrix of (left, right) profiles, one-sided, m^2/(cycles/m),
+        at spatial frequency n (cycles/m).
+
+    Returns
+    -------
+    ndarray (F, n_out): output PSD per Hz, ``S_y(f) = H S(n) H^* / v`` with n = f / v.
+    """
+    f = np.asarray(f, dtype=float)
+    n = f / speed
+    Hs = profile_frf(system, speed, 2 * np.pi * n, out)  # (F, n_out, 2)
+    S = S_side(n) / speed  # per Hz
+    return np.einsum("fos,fst,fot->fo", Hs, S, Hs.conj()).real
+
+
+def rms_from_psd(f: np.ndarray, S: np.ndarray) -> np.ndarray:
+    """sqrt of the integral of a one-sided PSD (trapezoidal rule along f)."""
+    return np.sqrt(np.trapezoid(S, f, axis=0))
