@@ -262,6 +262,64 @@ def laplace_cmd(vehicle, as_json):
     out.print(table)
 
 
+@cli.command("frf")
+@click.argument("vehicle")
+@click.option("--speed", type=str, default="30 m/s", show_default=True, help="running speed (number in m/s, or with units)")
+@click.option("--output", "names", multiple=True, metavar="NAME",
+              help="outputs to show: a coordinate (body.w) or a wheel ('wheel 1L'); default body coordinates and wheels")
+@click.option("--fmin", type=float, default=0.1, show_default=True, help="Hz")
+@click.option("--fmax", type=float, default=30.0, show_default=True, help="Hz")
+@click.option("--json", "as_json", is_flag=True, help="print JSON")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw |FRF| against frequency to a PNG")
+def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
+    """Frequency response from the left and right profile at a speed."""
+    from asymdyn import units
+    from asymdyn.vehicle.frequency import outputs, profile_frf
+
+    v = _vehicle(vehicle)
+    try:
+        try:
+            value = float(speed)
+        except ValueError:
+            value = speed  # a string with units
+        vel = units.to_si(value, units.SPEED)
+    except ValueError as exc:
+        raise InputError("--speed", str(exc)) from None
+    if not vel > 0:
+        raise InputError("--speed", f"must be > 0 m/s, got {speed!r}")
+    if not 0 < fmin < fmax:
+        raise InputError("--fmin", f"expected 0 < fmin < fmax, got {fmin}, {fmax}")
+    system = assemble(v)
+    out_all = outputs(system)
+    wanted = list(names) or [c for c in out_all.names if c.startswith(system.coordinates[0].split(".")[0] + ".")
+                             or c.startswith("wheel")]
+    missing = [x for x in wanted if x not in out_all.names]
+    if missing:
+        raise InputError("--output", f"no output {missing[0]!r}; outputs are {list(out_all.names)}")
+    idx = [out_all.names.index(x) for x in wanted]
+    f = np.geomspace(fmin, fmax, 600)
+    H = profile_frf(system, vel, 2 * np.pi * f / vel)[:, idx]
+    m = modes(system)
+    if plot:
+        from asymdyn.report.frf_plot import plot_frf
+
+        plot_frf(f, H, wanted, [out_all.units[i] for i in idx], m.frequencies_hz, plot,
+                 f"{v.name} at {vel * 3.6:.0f} km/h: response per metre of profile")
+        err.print(f"wrote {plot}")
+    if as_json:
+        _emit_json({"speed_m_s": vel, "frequencies_hz": f.tolist(), "outputs": wanted,
+                    "natural_frequencies_hz": m.frequencies_hz.tolist(),
+                    "left_abs": np.abs(H[:, :, 0]).T.tolist(), "right_abs": np.abs(H[:, :, 1]).T.tolist()})
+        return
+    table = Table(title=f"Peak |FRF| per metre of profile at {vel * 3.6:.0f} km/h")
+    for col in ("output", "peak from left", "at (Hz)", "peak from right", "at (Hz)"):
+        table.add_column(col, justify="left" if col == "output" else "right")
+    for j, name in enumerate(wanted):
+        a, b = np.abs(H[:, j, 0]), np.abs(H[:, j, 1])
+        table.add_row(name, f"{a.max():.4g}", f"{f[a.argmax()]:.3f}", f"{b.max():.4g}", f"{f[b.argmax()]:.3f}")
+    out.print(table)
+
+
 def _safety_table(a) -> Table:
     table = Table(title=f"Running safety (EN 14363 unloading limit dQ/Q0 <= {a.limit:g})")
     for col in ("wheel", "Q0 (kN)", "Qmin (kN)", "Qmax (kN)", "dQ/Q0", "t worst (s)", "s worst (m)", "contact"):
@@ -270,6 +328,15 @@ def _safety_table(a) -> Table:
         contact = f"lost at {w.t_contact_lost_s:.3f} s" if w.contact_lost else "kept"
         table.add_row(w.name, f"{w.static_load_n / 1e3:.2f}", f"{w.min_load_n / 1e3:.2f}", f"{w.max_load_n / 1e3:.2f}",
                       f"{w.max_unloading_ratio:.3f}", f"{w.t_worst_s:.3f}", f"{w.s_worst_m:.2f}", contact)
+    return table
+
+
+def _comfort_table(comfort) -> Table:
+    table = Table(title="Comfort at the output points (vertical)")
+    for col in ("point", "a rms (m/s^2)", "a_w Wk (m/s^2)", "a_w Wb (m/s^2)", "Sperling Wz"):
+        table.add_column(col, justify="left" if col == "point" else "right")
+    for c in comfort:
+        table.add_row(c.point, f"{c.a_rms:.4f}", f"{c.a_wk:.4f}", f"{c.a_wb:.4f}", f"{c.sperling_wz:.2f}")
     return table
 
 
@@ -309,10 +376,12 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit):
         plot_response(r, plot)
         err.print(f"wrote {plot}")
     if as_json:
-        _emit_json(r.assessment.document())
+        _emit_json(r.document())
         return
     console.print(_safety_table(r.assessment))
     console.print(_verdict(r.assessment))
+    if r.comfort:
+        console.print(_comfort_table(r.comfort))
 
 
 @cli.command("run")
@@ -343,6 +412,8 @@ def run_cmd(vehicle, scenario):
     out.print(f"Response: {sc.left.shape} left / {sc.right.shape} right at {sc.speed * 3.6:.0f} km/h")
     out.print(_safety_table(r.assessment))
     out.print(_verdict(r.assessment))
+    if r.comfort:
+        out.print(_comfort_table(r.comfort))
 
 
 def main(argv=None) -> None:

@@ -77,3 +77,28 @@ def test_mode_plot_is_a_png(tmp_path, capsys):
     target = tmp_path / "modes.png"
     run_cli(["modes", "road-2axle", "--plot", str(target)], capsys)
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and target.stat().st_size > 20_000
+
+
+def test_frf_json_and_plot(tmp_path, capsys):
+    out, _ = run_cli(["frf", "paper-9dof", "--speed", "108 km/h", "--output", "body.w", "--json",
+                      "--plot", str(tmp_path / "f.png")], capsys)
+    doc = json.loads(out)
+    assert doc["speed_m_s"] == pytest.approx(30.0) and doc["outputs"] == ["body.w"]
+    # at low frequency a profile under one side lifts the body by half of it
+    assert doc["left_abs"][0][0] == pytest.approx(0.5, rel=0.02)
+    assert (tmp_path / "f.png").stat().st_size > 10_000
+
+
+def test_simulate_reports_comfort_at_points(capsys):
+    out, _ = run_cli(["simulate", "paper-9dof", "bump-left", "--json"], capsys)
+    doc = json.loads(out)
+    assert len(doc["comfort"]) == 3
+    for c in doc["comfort"]:
+        assert 0 < c["a_wb_m_s2"] < c["a_rms_m_s2"] * 1.1 and c["sperling_wz"] > 0
+
+
+def test_laplace_command_prints_the_partial_fraction_table(capsys):
+    out, _ = run_cli(["laplace", "paper-9dof"], capsys)
+    assert "multiplicity" in out and "L_ji,k" in out and "73.5998114761" in out
+    doc = json.loads(run_cli(["laplace", "paper-9dof", "--json"], capsys)[0])
+    assert doc["multiplicity"][-1] == 2 and doc["coefficients_p2"][0] == "1"

@@ -46,8 +46,9 @@ class Weighting:
         >>> round(float(abs(WEIGHTINGS["Wk"].response(np.array([1.0]))[0])), 3)   # ISO 2631-1 Table 3
         0.482
         """
-        s = 2j * np.pi * np.asarray(f, dtype=float)
-        s = np.where(s == 0, 1e-300j, s)
+        f = np.asarray(f, dtype=float)
+        dc = f == 0
+        s = 2j * np.pi * np.where(dc, 1.0, f)  # the high-pass is zero at f = 0, set below
         w = lambda x: 2 * np.pi * x  # noqa: E731
         H = 1 / (1 + np.sqrt(2) * w(self.f1) / s + (w(self.f1) / s) ** 2)
         H = H / (1 + np.sqrt(2) * s / w(self.f2) + (s / w(self.f2)) ** 2)
@@ -57,7 +58,7 @@ class Weighting:
         if self.f5 is not None:
             H = H * (1 + s / (self.Q5 * w(self.f5)) + (s / w(self.f5)) ** 2) / (
                 1 + s / (self.Q6 * w(self.f6)) + (s / w(self.f6)) ** 2) * (self.f5 / self.f6) ** 2
-        return self.K * H
+        return np.where(dc, 0.0, self.K * H)
 
 
 WEIGHTINGS = {
@@ -142,3 +143,29 @@ def sperling_index(a: np.ndarray, dt: float, direction: str = "vertical", f_min:
     fs = np.where(band, f, 1.0).reshape(shape)
     terms = np.where(band.reshape(shape), 0.896**10 * b**3 * F / fs, 0.0)
     return np.sum(terms, axis=0) ** 0.1
+
+
+@dataclass(frozen=True)
+class PointComfort:
+    """Comfort figures at one body point from its vertical acceleration."""
+
+    point: str
+    a_rms: float
+    a_wk: float
+    a_wb: float
+    sperling_wz: float
+
+    def document(self) -> dict:
+        return {"point": self.point, "a_rms_m_s2": self.a_rms, "a_wk_m_s2": self.a_wk,
+                "a_wb_m_s2": self.a_wb, "sperling_wz": self.sperling_wz}
+
+
+def comfort_figures(names, a: np.ndarray, dt: float) -> tuple[PointComfort, ...]:
+    """Unweighted, Wk- and Wb-weighted RMS and Sperling Wz of each column of `a`."""
+    if a.shape[1] == 0:
+        return ()
+    rms = np.sqrt(np.mean((a - a.mean(axis=0)) ** 2, axis=0))
+    wk, wb = weighted_rms(a, dt, "Wk"), weighted_rms(a, dt, "Wb")
+    wz = sperling_index(a, dt)
+    return tuple(PointComfort(str(n), float(r), float(k), float(b), float(z))
+                 for n, r, k, b, z in zip(names, rms, wk, wb, wz))

@@ -236,6 +236,13 @@ class Response:
     scenario: object
     dataset: object
     assessment: object
+    comfort: tuple = ()
+
+    def document(self) -> dict:
+        """The ``simulate --json`` document: the assessment, and comfort at the output points."""
+        doc = self.assessment.document()
+        doc["comfort"] = [c.document() for c in self.comfort]
+        return doc
 
     @property
     def wheel_loads(self):
@@ -366,7 +373,10 @@ def simulate(vehicle, scenario, q0=None, qd0=None, limit: float | None = None) -
     assessment = assess_wheel_loads(t, loads, Q0, names, positions, scenario.speed,
                                     EN14363_LIMIT if limit is None else limit)
     ds.attrs["valid_until_s"] = -1.0 if assessment.valid_until_s is None else assessment.valid_until_s
-    return Response(system, scenario, ds, assessment)
+    from asymdyn.vehicle.comfort import comfort_figures
+
+    comfort = comfort_figures(point_names, ds.point_acceleration.values, scenario.dt)
+    return Response(system, scenario, ds, assessment, comfort)
 
 
 def _check_on_body(vehicle, i: int, body: str, at) -> None:

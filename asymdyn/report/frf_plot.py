@@ -1,0 +1,38 @@
+"""FRF magnitude against frequency with the natural frequencies marked (draws only)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def plot_frf(f_hz: np.ndarray, H: np.ndarray, names, units, natural_hz: np.ndarray, path, title: str = "") -> Path:
+    """|H| of each output from the left and right profile, log-log, natural frequencies dotted.
+
+    H : (F, n_out, 2) profile FRFs (left, right).
+    """
+    n_out = H.shape[1]
+    fig, axes = plt.subplots(n_out, 1, figsize=(9, 2.6 * n_out), sharex=True, squeeze=False)
+    for i, ax in enumerate(axes[:, 0]):
+        ax.loglog(f_hz, np.abs(H[:, i, 0]), label="from left profile")
+        ax.loglog(f_hz, np.abs(H[:, i, 1]), ls="--", label="from right profile")
+        for fn in natural_hz:
+            ax.axvline(fn, color="0.6", lw=0.6, ls=":")
+        ax.set_ylabel(f"|{names[i]}| / z\n({units[i]}/m)", fontsize=8)
+        ax.grid(True, which="both", lw=0.3)
+    axes[0, 0].legend(fontsize=8)
+    axes[0, 0].set_title(title or "frequency response (natural frequencies dotted)")
+    axes[-1, 0].set_xlabel("frequency (Hz)")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
