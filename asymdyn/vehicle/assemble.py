@@ -37,11 +37,16 @@ class Support:
 
 @dataclass(frozen=True)
 class Matrices:
-    """Mass, damping and stiffness matrices of a batch, shape (B, n, n)."""
+    """Mass, damping and stiffness matrices of a batch, shape (B, n, n), and the
+    influence rows and coefficients of the springs (B, ns, n), (B, ns) and dampers."""
 
     M: np.ndarray
     C: np.ndarray
     K: np.ndarray
+    spring_rows: np.ndarray | None = None
+    k: np.ndarray | None = None
+    damper_rows: np.ndarray | None = None
+    c: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -168,12 +173,12 @@ def assemble_batch(vehicle: Vehicle, values, layout: Layout | None = None) -> Ma
     M = M[:, :n, :n]
     A, k = _link_rows(layout, vals, layout.spring_ends, layout.spring_params)
     K = _symmetric(np.einsum("bsi,bs,bsj->bij", A, k, A))
+    Ad, c = _link_rows(layout, vals, layout.damper_ends, layout.damper_params)
     if len(layout.damper_ends):
-        Ad, c = _link_rows(layout, vals, layout.damper_ends, layout.damper_params)
         C = _symmetric(np.einsum("bsi,bs,bsj->bij", Ad, c, Ad))
     else:
         C = np.zeros_like(M)
-    return Matrices(M, C, K)
+    return Matrices(M, C, K, A, k, Ad, c)
 
 
 def _supports(vehicle: Vehicle) -> tuple[tuple[Support, ...], np.ndarray, np.ndarray]:
@@ -237,9 +242,7 @@ def assemble(vehicle: Vehicle) -> System:
     params = Parameters.of(vehicle)
     layout = Layout.of(vehicle, params)
     mats = assemble_batch(vehicle, params.values, layout)
-    vals = _extend(layout, params.values)
-    A, k = _link_rows(layout, vals, layout.spring_ends, layout.spring_params)
-    Ad, c = _link_rows(layout, vals, layout.damper_ends, layout.damper_params)
+    A, k, Ad, c = mats.spring_rows, mats.k, mats.damper_rows, mats.c
     supports, s_idx, d_idx = _supports(vehicle)
     _check_restrained(layout.coordinates, mats.M[0], mats.K[0])
     return System(

@@ -1,0 +1,179 @@
+"""Wheel-load extremes of many vehicle variants at once (the sweeps' engine).
+
+Every variant of a batch is assembled, statically loaded, diagonalised and run over
+its support inputs with the same exact first-order-hold modal recursion as
+:mod:`asymdyn.vehicle.response`, vectorised over the batch: numpy's stacked
+``eig``/``inv``/``solve`` for the matrices, and for the time recursion
+``z[k] = E z[k-1] + u[k]`` its closed form ``z[k] = E^k cumsum(E^-i u[i])`` taken in
+blocks short enough that ``|E|^-L`` stays moderate, the blocks joined by their
+carries. No Python loop runs over time steps or over variants.
+
+Only what a safety sweep needs is kept: per wheel the minimum load, its time, and
+the static load.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.constants import g as STANDARD_GRAVITY
+
+from asymdyn.vehicle.assemble import _supports, assemble_batch
+from asymdyn.vehicle.model import Vehicle
+from asymdyn.vehicle.parameters import Layout, Parameters
+from asymdyn.vehicle.response import _phi
+
+
+@dataclass(frozen=True)
+class Extremes:
+    """Per variant and wheel: static load Q0, minimum load, its time index (B, n_wheels)."""
+
+    wheels: tuple[str, ...]
+    positions: np.ndarray  # (n_wheels, 2)
+    static_load: np.ndarray
+    min_load: np.ndarray
+    max_load: np.ndarray
+    argmin: np.ndarray
+
+    @property
+    def unloading_ratio(self) -> np.ndarray:
+        return (self.static_load - self.min_load) / self.static_load
+
+
+class Topology:
+    """What stays fixed across the variants of one vehicle: indices and selections."""
+
+    def __init__(self, vehicle: Vehicle):
+        self.vehicle = vehicle
+        self.params = Parameters.of(vehicle)
+        self.layout = Layout.of(vehicle, self.params)
+        self.supports, s_idx, d_idx = _supports(vehicle)
+        ns = len(self.supports)
+        self.S = _sel(s_idx, ns)
+        self.Sd = _sel(d_idx, ns)
+        v = vehicle
+        self.wheels = tuple(dict.fromkeys(v.wheel_of(s) for s in v.springs if v.wheel_of(s)))
+        self.Ws = np.array([[1.0 if v.wheel_of(s) == w else 0.0 for s in v.springs] for w in self.wheels])
+        self.Wd = np.array([[1.0 if v.wheel_of(d) == w else 0.0 for d in v.dampers] for w in self.wheels]).reshape(
+            len(self.wheels), len(v.dampers))
+        pos = {}
+        for s in v.springs:
+            w = v.wheel_of(s)
+            if w:
+                pos.setdefault(w, []).append(s.at)
+        self.positions = np.array([np.mean(pos[w], axis=0) for w in self.wheels])
+        self.heave = np.array([self.layout.coordinates.index(f"{b.name}.w") for b in v.bodies])
+        self.mass_cols = np.array([self.params.index(f"bodies.{b.name}.mass") for b in v.bodies])
+        unsprung = {w.name: self.params.index(f"wheels.{w.name}.mass") for w in v.wheels}
+        self.unsprung_cols = np.array([unsprung.get(w, -1) for w in self.wheels])
+
+
+def _sel(idx: np.ndarray, n: int) -> np.ndarray:
+    S = np.zeros((len(idx), n))
+    g = idx >= 0
+    S[np.nonzero(g)[0], idx[g]] = 1.0
+    return S
+
+
+def _scan(E: np.ndarray, u: np.ndarray, growth: float = 1e6) -> np.ndarray:
+    """z[k] = E z[k-1] + u[k] along the last axis, z[-1] = 0, for every row at once.
+
+    Within a block of L samples ``z = E^j (c E + cumsum(E^-i u_i))``; L is chosen so
+    that ``|E|^-L <= growth`` for the most damped row, which bounds the rounding of the
+    cumulative sum; blocks are joined through their last value (the carry).
+    """
+    N = u.shape[-1]
+    logE = np.log(E)
+    decay = float(np.max(-logE.real))
+    L = int(min(N, max(8, np.log(growth) / max(decay, 1e-12))))
+    nb = -(-N // L)
+    z = np.empty_like(u)
+    j = np.arange(L)
+    up = np.exp(logE[..., None] * j)  # E^j
+    down = np.exp(-logE[..., None] * j)  # E^-j
+    EL = np.exp(logE * L)
+    c = np.zeros(u.shape[:-1], dtype=complex)
+    for b in range(nb):  # one step per block of L samples, not per sample
+        sl = slice(b * L, min((b + 1) * L, N))
+        m = sl.stop - sl.start
+        blk = np.cumsum(u[..., sl] * down[..., :m], axis=-1)
+        blk += (c * E)[..., None]
+        blk *= up[..., :m]
+        z[..., sl] = blk
+        c = blk[..., -1] if m == L else c
+    return z
+
+
+def wheel_load_extremes(top: Topology, values: np.ndarray, h: np.ndarray, hd: np.ndarray, dt: float,
+                        gravity: float = STANDARD_GRAVITY) -> Extremes:
+    """Static and minimum wheel loads of a batch of variants.
+
+    Parameters
+    ----------
+    top : Topology
+    values : ndarray (B, P)
+        Parameter values (``Parameters.of(vehicle).paths``).
+    h, hd : ndarray (B or 1, N, n_supports)
+        Support displacements and velocities at the sample times.
+    dt : float
+    """
+    values = np.atleast_2d(values)
+    B = values.shape[0]
+    mats = assemble_batch(top.vehicle, values, top.layout)
+    M, C, K = mats.M, mats.C, mats.K
+    n = M.shape[-1]
+    Bk = np.einsum("bsi,bs,sj->bij", mats.spring_rows, mats.k, top.S)
+    Bc = np.einsum("bsi,bs,sj->bij", mats.damper_rows, mats.c, top.Sd)
+    # static state: K q0 = -m g on the heave coordinates
+    f = np.zeros((B, n))
+    f[:, top.heave] = -values[:, top.mass_cols] * gravity
+    q0 = np.linalg.solve(K, f[..., None])[..., 0]
+    Gk = top.Ws[None] * mats.k[:, None, :]  # (B, nw, ns): k of the springs on each wheel
+    Gc = top.Wd[None] * mats.c[:, None, :]
+    Q0 = -np.einsum("bws,bsi,bi->bw", Gk, mats.spring_rows, q0)
+    has = top.unsprung_cols >= 0
+    Q0[:, has] += values[:, top.unsprung_cols[has]] * gravity
+    # state (q, p = M q' - B_c h): exact for h linear between samples
+    Mi = np.linalg.inv(M)
+    A = np.zeros((B, 2 * n, 2 * n))
+    A[:, :n, n:] = Mi
+    A[:, n:, :n] = -K
+    A[:, n:, n:] = -C @ Mi
+    Bm = np.concatenate([Mi @ Bc, Bk - C @ Mi @ Bc], axis=1)
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)
+    # dynamic wheel load Q - Q0 = -Gk (A_s q - S h) - Gc (A_d q' - S_d h'),  q' = M^-1 (p + B_c h)
+    GcAdMi = Gc @ mats.damper_rows @ Mi
+    Cx = np.concatenate([-Gk @ mats.spring_rows, -GcAdMi], axis=2)
+    Dh = Gk @ top.S - GcAdMi @ Bc
+    Dhd = Gc @ top.Sd
+    hT = np.swapaxes(h, 1, 2)  # (B or 1, ns, N)
+    x0 = np.concatenate([np.zeros((B, n)), -(Bc @ hT[:, :, :1])[..., 0] * np.ones((B, 1))], axis=1)
+    z0 = np.einsum("bmi,bi->bm", W, x0)
+    # complex modes come in conjugate pairs: when every variant has n of them (no
+    # overdamped mode), run only the upper ones and take twice the real part
+    upper = lam.imag > 1e-9 * np.abs(lam).max(axis=1, keepdims=True)
+    factor = 1.0
+    if np.all(upper.sum(axis=1) == n):
+        keep = np.argsort(~upper, axis=1, kind="stable")[:, :n]
+        take = lambda X, axis: np.take_along_axis(X, keep if axis == 1 else keep[:, None, :], axis=axis)  # noqa: E731
+        lam, z0 = take(lam, 1), take(z0, 1)
+        V, W = take(V, 2), np.take_along_axis(W, keep[:, :, None], axis=1)
+        factor = 2.0
+    CV = factor * (Cx @ V)
+    WB = W @ Bm
+    E = np.exp(lam * dt)
+    p1, p2 = _phi(lam * dt)
+    bn, bp = dt * p2, dt * (p1 - p2)
+    r = WB @ hT  # (B, modes, N) modal inputs
+    u = np.empty_like(r)
+    u[..., 0] = z0
+    np.multiply(bn[..., None], r[..., 1:], out=u[..., 1:])
+    u[..., 1:] += bp[..., None] * r[..., :-1]
+    z = _scan(E, u)
+    Q = (CV @ z).real
+    Q += Q0[..., None]
+    Q += Dh @ hT
+    Q += Dhd @ np.swapaxes(hd, 1, 2)
+    return Extremes(top.wheels, top.positions, Q0, Q.min(axis=-1), Q.max(axis=-1), Q.argmin(axis=-1))
