@@ -320,6 +320,94 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     out.print(table)
 
 
+@cli.command("asymmetry")
+@click.argument("vehicle")
+@click.argument("scenario")
+@click.option("--param", "params", multiple=True, required=True, metavar="PATH",
+              help="parameter to vary (once: permissible range; twice: a map), e.g. bodies.body.cog.y")
+@click.option("--range", "ranges", multiple=True, nargs=2, type=float, required=True, metavar="LO HI",
+              help="range of each --param, in SI units")
+@click.option("--grid", type=int, default=None, help="points per parameter (map default 15, range default 41)")
+@click.option("--limit", type=float, default=0.6, show_default=True, help="unloading-ratio limit")
+@click.option("--reference", type=click.Choice(["wheel", "axle"]), default="wheel", show_default=True,
+              help="Q0 of dQ/Q0: the wheel's own static load, or its axle's mean (static imbalance counts)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw the result to a PNG")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), help="store the variants' table (Parquet folder)")
+@click.option("--resume", is_flag=True, help="continue an interrupted sweep stored in --out")
+@click.option("--workers", type=int, default=None, help="run on a local Dask cluster of N worker processes")
+@click.option("--scheduler", default=None, help="run on an existing Dask cluster (scheduler address)")
+def asymmetry_cmd(vehicle, scenario, params, ranges, grid, limit, reference, as_json, plot, out_dir, resume,
+                  workers, scheduler):
+    """Permissible asymmetry: the safe interval of one parameter, or the safe region of two."""
+    from asymdyn.sweep import run_sweep
+    from asymdyn.vehicle.asymmetry import ParameterSpace, asymmetry_map, map_grid, permissible_range, range_grid
+
+    if len(params) != len(ranges):
+        raise InputError("--range", f"give one --range per --param ({len(params)} params, {len(ranges)} ranges)")
+    if len(params) > 2:
+        raise InputError("--param", "at most two parameters (a range or a map)")
+    if not 0 < limit:
+        raise InputError("--limit", f"must be > 0, got {limit}")
+    space = ParameterSpace(_vehicle(vehicle), _scenario(scenario))
+    for p in params:
+        space.check(p)
+    kw = dict(store=out_dir, resume=resume, workers=workers, scheduler=scheduler, reference=reference,
+              progress=not as_json)
+    if len(params) == 1:
+        (p,), ((lo, hi),) = params, ranges
+        pts = range_grid(space, p, lo, hi, grid or 41)
+        scan = run_sweep(space, [p], pts[:, None], **kw)
+        res = permissible_range(space, p, lo, hi, limit, points=grid or 41, reference=reference, scan=scan)
+        if plot:
+            from asymdyn.report.asymmetry_plot import plot_range
+
+            plot_range(res, plot)
+            err.print(f"wrote {plot}")
+        if as_json:
+            _emit_json(res.document())
+            return
+        out.print(_range_text(res))
+        return
+    n = grid or 15
+    if n < 2:
+        raise InputError("--grid", f"must be >= 2, got {n}")
+    table = run_sweep(space, list(params), map_grid(ranges[0], ranges[1], n), **kw)
+    res = asymmetry_map(space, params[0], ranges[0], params[1], ranges[1], n, limit, reference=reference, table=table)
+    if plot:
+        from asymdyn.report.asymmetry_plot import plot_map
+
+        plot_map(res, plot)
+        err.print(f"wrote {plot}")
+    safe = (res.worst_ratio <= limit) & ~res.contact_lost
+    if as_json:
+        _emit_json({"params": list(res.params), "current": list(res.current), "a": res.a.tolist(), "b": res.b.tolist(),
+                    "worst_ratio": [[None if np.isnan(x) else float(x) for x in row] for row in res.worst_ratio],
+                    "contact_lost": res.contact_lost.tolist(), "limit": limit,
+                    "invalid": res.table.invalid.reshape(res.worst_ratio.shape).tolist(),
+                    "safe_fraction": float(safe.mean())})
+        return
+    out.print(f"{n} x {n} variants of {params[0]} and {params[1]}: {100 * safe.mean():.1f} % safe "
+              f"(max dQ/Q0 <= {limit:g}, contact kept); worst {np.nanmax(res.worst_ratio):.3f}")
+
+
+def _range_text(res) -> str:
+    lo, hi = res.permissible
+    if not res.safe_now:
+        return f"{res.param} = {res.value:g} is already unsafe (dQ/Q0 > {res.limit:g} or contact lost)"
+    lines = [f"{res.param}: current {res.value:g}, permissible "
+             f"[{'below ' + format(res.range[0], 'g') if lo is None else format(lo, '.6g')}, "
+             f"{'above ' + format(res.range[1], 'g') if hi is None else format(hi, '.6g')}] "
+             f"within the range [{res.range[0]:g}, {res.range[1]:g}] (limit dQ/Q0 <= {res.limit:g})"]
+    for end, c in zip(("lower", "upper"), res.critical):
+        if c:
+            lines.append(f"  {end} end {c['value']:.6g}: wheel {c['wheel']}, dQ/Q0 = {c['max_unloading_ratio']:.3f} "
+                         f"at t = {c['t_worst_s']:.3f} s, s = {c['s_worst_m']:.2f} m")
+        else:
+            lines.append(f"  {end} end: the whole range is safe")
+    return "\n".join(lines)
+
+
 def _safety_table(a) -> Table:
     table = Table(title=f"Running safety (EN 14363 unloading limit dQ/Q0 <= {a.limit:g})")
     for col in ("wheel", "Q0 (kN)", "Qmin (kN)", "Qmax (kN)", "dQ/Q0", "t worst (s)", "s worst (m)", "contact"):
@@ -387,17 +475,22 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit):
 @cli.command("run")
 @click.argument("vehicle", required=False, default=presets.DEFAULT)
 @click.argument("scenario", required=False, default="bump-left")
-def run_cmd(vehicle, scenario):
-    """The main job on a vehicle (default: the asymmetric 9-DOF coach) and a scenario
-    (default: a bump under the left wheels): modes, groups, what couples them, static
-    wheel loads, the response and its safety verdict."""
-    from asymdyn.vehicle.response import simulate
+@click.option("--report", "report_dir", type=click.Path(file_okay=False), default="report", show_default=True,
+              help="folder of the HTML report (index.html)")
+@click.option("--limit", type=float, default=0.6, show_default=True, help="unloading-ratio limit")
+def run_cmd(vehicle, scenario, report_dir, limit):
+    """The main job (default: the asymmetric 9-DOF coach over a bump under the left
+    wheels): modes and groups, static wheel loads, the response and its safety
+    verdict, the permissible range of each asymmetry and a two-asymmetry map,
+    printed and written as a self-contained HTML report."""
+    from asymdyn.report.html import write_report
+    from asymdyn.run import main_job, report_context
 
     v = _vehicle(vehicle)
     sc = _scenario(scenario)
-    system = assemble(v)
-    m = modes(system)
-    st = static_state(v, system)
+    with err.status("modes, response, permissible asymmetry (batched variants) ..."):
+        job = main_job(v, sc, limit)
+    system, m, st, r = job.system, job.modes, job.static, job.response
     out.rule(f"asymdyn run: {v.name}")
     out.print(f"{len(v.bodies)} bodies, {system.n} coordinates, {len(v.springs)} springs, {len(v.dampers)} dampers")
     out.print(_modes_table(m))
@@ -408,12 +501,29 @@ def run_cmd(vehicle, scenario):
     elif len(m.groups) == 1:
         out.print("All coordinates are coupled: the vehicle's asymmetries join every group.")
     out.print(_static_table(st))
-    r = simulate(v, sc)
     out.print(f"Response: {sc.left.shape} left / {sc.right.shape} right at {sc.speed * 3.6:.0f} km/h")
     out.print(_safety_table(r.assessment))
-    out.print(_verdict(r.assessment))
+    verdict = _verdict(r.assessment)
+    out.print(verdict)
     if r.comfort:
         out.print(_comfort_table(r.comfort))
+    table = Table(title="Permissible asymmetry (each alone; Q0 = axle mean static load, so static imbalance counts)")
+    for col in ("asymmetry", "current", "permissible", "critical wheel at the ends"):
+        table.add_column(col, justify="left" if col in ("asymmetry", "critical wheel at the ends") else "right")
+    for res in job.ranges:
+        lo, hi = res.permissible
+        span = ("unsafe now" if not res.safe_now else
+                f"whole range [{res.range[0]:.4g}, {res.range[1]:.4g}] safe" if lo is None and hi is None else
+                f"[{'below ' + format(res.range[0], '.4g') if lo is None else format(lo, '.4g')}, "
+                f"{'above ' + format(res.range[1], '.4g') if hi is None else format(hi, '.4g')}]")
+        crit = ", ".join(f"{c['wheel']} at {c['value']:.4g}" for c in res.critical if c) or "-"
+        table.add_row(res.param, f"{res.value:.4g}", span, crit)
+    out.print(table)
+    safe = (job.map.worst_ratio <= limit) & ~job.map.contact_lost
+    out.print(f"Map {job.map.params[0]} x {job.map.params[1]}: {100 * safe.mean():.0f} % of "
+              f"{safe.size} variants safe")
+    path = write_report(report_dir, report_context(job, verdict))
+    out.print(f"report: {path}")
 
 
 def main(argv=None) -> None:
@@ -423,8 +533,8 @@ def main(argv=None) -> None:
     except InputError as exc:
         click.echo(f"asymdyn: error: {exc}", err=True)
         sys.exit(2)
-    except click.exceptions.Abort:
-        err.print("asymdyn: interrupted")
+    except (click.exceptions.Abort, KeyboardInterrupt):
+        click.echo("asymdyn: interrupted", err=True)
         sys.exit(130)
     except click.ClickException as exc:
         exc.show()

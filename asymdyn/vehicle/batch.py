@@ -36,9 +36,19 @@ class Extremes:
     max_load: np.ndarray
     argmin: np.ndarray
 
+    axle: np.ndarray = None  # (n_wheels,) axle index of each wheel (wheels sharing X)
+
     @property
     def unloading_ratio(self) -> np.ndarray:
         return (self.static_load - self.min_load) / self.static_load
+
+    def ratio(self, reference: str = "wheel") -> np.ndarray:
+        """dQ/Q0 with Q0 the wheel's own static load, or the mean of its axle's wheels
+        (``"axle"``: the static left/right imbalance then counts as unloading)."""
+        if reference == "wheel":
+            return self.unloading_ratio
+        Q0 = axle_mean(self.static_load, self.axle)
+        return (Q0 - self.min_load) / Q0
 
 
 class Topology:
@@ -67,6 +77,20 @@ class Topology:
         self.mass_cols = np.array([self.params.index(f"bodies.{b.name}.mass") for b in v.bodies])
         unsprung = {w.name: self.params.index(f"wheels.{w.name}.mass") for w in v.wheels}
         self.unsprung_cols = np.array([unsprung.get(w, -1) for w in self.wheels])
+
+
+def axle_groups(positions: np.ndarray) -> np.ndarray:
+    """Axle index of each wheel: wheels at the same X (to 1 mm) share an axle."""
+    keys = np.round(np.asarray(positions)[:, 0], 3)
+    _, idx = np.unique(keys, return_inverse=True)
+    return idx
+
+
+def axle_mean(Q0: np.ndarray, axle: np.ndarray) -> np.ndarray:
+    """Mean static load of each wheel's axle, broadcast back to the wheels (..., n_wheels)."""
+    n = axle.max() + 1
+    onehot = np.eye(n)[axle]  # (nw, n_axles)
+    return (Q0 @ onehot / onehot.sum(axis=0)) @ onehot.T
 
 
 def _sel(idx: np.ndarray, n: int) -> np.ndarray:
@@ -176,4 +200,5 @@ def wheel_load_extremes(top: Topology, values: np.ndarray, h: np.ndarray, hd: np
     Q += Q0[..., None]
     Q += Dh @ hT
     Q += Dhd @ np.swapaxes(hd, 1, 2)
-    return Extremes(top.wheels, top.positions, Q0, Q.min(axis=-1), Q.max(axis=-1), Q.argmin(axis=-1))
+    return Extremes(top.wheels, top.positions, Q0, Q.min(axis=-1), Q.max(axis=-1), Q.argmin(axis=-1),
+                    axle_groups(top.positions))

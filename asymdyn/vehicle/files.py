@@ -152,6 +152,7 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; a written file is the user's to share
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)

@@ -1,0 +1,66 @@
+"""Pictures of permissible asymmetry: the worst unloading ratio across one parameter's
+range, and the safe region of a two-parameter map. Draw results only."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _save(fig, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def plot_range(result, path) -> Path:
+    """Worst dQ/Q0 against the parameter, the limit, the current value, the permissible ends."""
+    x = result.scan.values[:, 0]
+    y = result.scan.worst_ratio
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(x, y, "o-", ms=3, label="max dQ/Q0 over all wheels")
+    ax.axhline(result.limit, color="red", ls="--", label=f"limit {result.limit:g}")
+    ax.axvline(result.value, color="black", lw=1, label=f"current {result.value:g}")
+    lo, hi = result.permissible
+    left = lo if lo is not None else result.range[0]
+    right = hi if hi is not None else result.range[1]
+    ax.axvspan(left, right, color="green", alpha=0.12, label="permissible")
+    ax.set_xlabel(result.param)
+    ax.set_ylabel("max dQ/Q0")
+    ax.set_title(f"permissible {result.param}: [{_fmt(lo)}, {_fmt(hi)}]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _fmt(v):
+    return "whole range" if v is None else f"{v:.4g}"
+
+
+def plot_map(result, path) -> Path:
+    """Filled contours of the worst dQ/Q0 over two parameters; the limit contour bounds the safe region."""
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    R = np.ma.masked_invalid(result.worst_ratio)
+    cs = ax.contourf(result.a, result.b, R, levels=20, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="max dQ/Q0")
+    if np.nanmin(result.worst_ratio) < result.limit < np.nanmax(result.worst_ratio):
+        ax.contour(result.a, result.b, R, levels=[result.limit], colors="red", linewidths=2)
+    ax.plot(*result.current, "w*", ms=14, mec="black", label="current vehicle")
+    if result.contact_lost.any():
+        A, B = np.meshgrid(result.a, result.b)
+        ax.plot(A[result.contact_lost], B[result.contact_lost], "rx", ms=4, label="contact lost")
+    ax.set_xlabel(result.params[0])
+    ax.set_ylabel(result.params[1])
+    ax.set_title(f"safe region: max dQ/Q0 <= {result.limit:g} (red contour)")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return _save(fig, path)

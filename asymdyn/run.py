@@ -1,0 +1,119 @@
+"""The main job (``asymdyn run``): everything the tool knows about one vehicle on one
+scenario -- modes and groups, static wheel loads, the response with its safety
+verdict, the permissible range of each asymmetry and one two-asymmetry map -- and
+the self-contained HTML report of it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from asymdyn.vehicle.assemble import assemble
+from asymdyn.vehicle.asymmetry import ParameterSpace, asymmetry_map, permissible_range
+from asymdyn.vehicle.modal import modes
+from asymdyn.vehicle.model import GROUND
+from asymdyn.vehicle.response import simulate
+from asymdyn.vehicle.static import static_state
+
+REFERENCE = "axle"  # the asymmetry study counts the static left/right imbalance (EN 14363 practice)
+
+
+@dataclass(frozen=True)
+class MainJob:
+    vehicle: object
+    scenario: object
+    system: object
+    modes: object
+    static: object
+    response: object
+    ranges: tuple
+    map: object
+
+
+def asymmetry_ranges(vehicle, space: ParameterSpace) -> list[tuple[str, float, float]]:
+    """The asymmetries the main job studies, each with a search range around its value."""
+    body = max(vehicle.bodies, key=lambda b: sum(s.upper == b.name for s in vehicle.springs))
+    pts = np.array([s.at for s in vehicle.springs if body.name in (s.upper, s.lower)])
+    half_length, half_width = np.abs(pts[:, 0]).max(), np.abs(pts[:, 1]).max()
+    x0, y0 = body.cog
+    out = [(f"bodies.{body.name}.cog.x", x0 - 0.3 * half_length, x0 + 0.3 * half_length),
+           (f"bodies.{body.name}.cog.y", y0 - 0.75 * half_width, y0 + 0.75 * half_width)]
+    if "phix" in body.dofs and "phiy" in body.dofs:
+        d = 0.9 * np.sqrt(body.Jx * body.Jy)
+        out.append((f"bodies.{body.name}.Dxy", -d, d))
+    if any(s.lower != GROUND and s.at[1] != 0 for s in vehicle.springs):
+        out.append(("secondary.lr_ratio", 0.25, 4.0))
+    if any(s.lower == GROUND and s.at[1] != 0 for s in vehicle.springs):
+        out.append(("primary.lr_ratio", 0.25, 4.0))
+    try:
+        r = space.current("excitation.lr_ratio")
+        out.append(("excitation.lr_ratio", min(-1.0, r), max(2.0, r)))
+    except Exception:  # a profile without height/amplitude: that ratio is not defined
+        pass
+    return out
+
+
+def main_job(vehicle, scenario, limit: float = 0.6, progress=None) -> MainJob:
+    """Run the whole study (a few thousand batched variants: seconds)."""
+    system = assemble(vehicle)
+    m = modes(system)
+    st = static_state(vehicle, system)
+    response = simulate(vehicle, scenario, limit=limit)
+    space = ParameterSpace(vehicle, scenario)
+    ranges = tuple(permissible_range(space, p, lo, hi, limit, progress=progress, reference=REFERENCE)
+                   for p, lo, hi in asymmetry_ranges(vehicle, space))
+    cog_y = next(r for r in ranges if r.param.endswith("cog.y"))
+    if "left.height" in space.scenario_paths:
+        h = space.current("left.height")
+        second = ("left.height", (0.0, max(4 * abs(h), 0.02) * np.sign(h or 1.0)))
+    else:
+        second = ("secondary.lr_ratio", (0.25, 4.0))
+    lo2, hi2 = sorted(second[1])
+    amap = asymmetry_map(space, cog_y.param, cog_y.range, second[0], (lo2, hi2), 15, limit,
+                         progress=progress, reference=REFERENCE)
+    return MainJob(vehicle, scenario, system, m, st, response, ranges, amap)
+
+
+def report_context(job: MainJob, verdict: str) -> dict:
+    """What the HTML template shows, with the figures drawn and embedded."""
+    from asymdyn import __version__
+    from asymdyn.report.asymmetry_plot import plot_map
+    from asymdyn.report.html import png_base64, ranges_figure
+    from asymdyn.report.modes_plot import plot_modes
+    from asymdyn.report.response_plot import plot_response
+
+    m, a = job.modes, job.response.assessment
+    sc = job.scenario
+
+    def crit(r):
+        parts = [f"{c['wheel']} at {c['value']:.4g}" for c in r.critical if c]
+        return ", ".join(parts) if parts else "-"
+
+    def text(r):
+        if not r.safe_now:
+            return "unsafe at the current value"
+        lo, hi = r.permissible
+        if lo is None and hi is None:
+            return "safe over the whole range"
+        return f"[{'below range' if lo is None else format(lo, '.4g')}, {'above range' if hi is None else format(hi, '.4g')}]"
+
+    return {
+        "vehicle": job.vehicle.name,
+        "n_bodies": len(job.vehicle.bodies), "n_coords": job.system.n,
+        "n_springs": len(job.vehicle.springs), "n_dampers": len(job.vehicle.dampers),
+        "scenario": f"{sc.left.shape} left / {sc.right.shape} right at {sc.speed * 3.6:.0f} km/h",
+        "safe": a.safe, "verdict": verdict, "wheels": a.wheels, "limit": a.limit,
+        "reference_text": "the mean static load of the wheel's axle" if REFERENCE == "axle" else "the wheel's static load",
+        "ranges": [{"param": r.param, "value": r.value, "range": r.range, "text": text(r), "critical": crit(r)}
+                   for r in job.ranges],
+        "modes": [{"f": f, "w": w, "name": n, "zeta": (m.damped.damping_ratio[i] if m.damped is not None else 0.0)}
+                  for i, (f, w, n) in enumerate(zip(m.frequencies_hz, m.omega, m.names))],
+        "damped": m.damped is not None, "groups": m.groups,
+        "static": job.static.wheels, "total_weight": job.static.total_weight_n,
+        "fig_response": png_base64(plot_response, job.response),
+        "fig_ranges": png_base64(ranges_figure, list(job.ranges)),
+        "fig_map": png_base64(plot_map, job.map),
+        "fig_modes": png_base64(lambda mm, s, p: plot_modes(mm, s, p), m, job.system),
+        "version": __version__,
+    }

@@ -1,0 +1,378 @@
+"""Permissible asymmetry (SPEC A.7): how far one or two asymmetries may go before the
+vehicle stops being safe (max dQ/Q0 <= limit, no loss of contact).
+
+Parameters are addressed by path:
+
+- every number of the vehicle file (``bodies.body.cog.y``, ``bodies.body.Dxy``,
+  ``springs.A111.k``, ...; see :class:`asymdyn.vehicle.parameters.Parameters`);
+- the scenario's ``speed`` and the numbers of its profiles (``left.height``,
+  ``right.length``, ...);
+- three ratios applied on top of the files: ``secondary.lr_ratio`` and
+  ``primary.lr_ratio`` (left/right stiffness ratio of the springs between bodies /
+  to the ground, each side scaled by 2r/(1+r) and 2/(1+r): the mean is kept; current
+  value 1) and ``excitation.lr_ratio`` (the right profile is the left one with its
+  height or amplitude times r; current value from the files).
+
+Variants are evaluated in batches (:mod:`asymdyn.vehicle.batch`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from asymdyn.errors import InputError
+from asymdyn.vehicle.assess import EN14363_LIMIT
+from asymdyn.vehicle.batch import Topology, wheel_load_extremes
+from asymdyn.vehicle.excitation import Flat, support_inputs, with_extent
+from asymdyn.vehicle.model import GROUND, Vehicle
+
+RATIOS = ("secondary.lr_ratio", "primary.lr_ratio", "excitation.lr_ratio")
+SCENARIO_NUMBERS = ("start", "length", "height", "amplitude", "wavelength", "phase", "gradient", "plateau", "cycles")
+SUB_BATCH = 8  # variants per vectorised pass: keeps the temporaries small (memory-bound work)
+
+
+class ParameterSpace:
+    """The numbers that can be varied for one vehicle and scenario, and their values.
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> from asymdyn.vehicle.scenarios import builtin_scenario
+    >>> space = ParameterSpace(preset("paper-9dof"), builtin_scenario("bump-left"))
+    >>> space.current("bodies.body.cog.y"), space.current("secondary.lr_ratio"), space.current("speed")
+    (0.0, 1.0, 33.333333333333336)
+    """
+
+    def __init__(self, vehicle: Vehicle, scenario):
+        self.vehicle = vehicle
+        self.scenario = scenario
+        self.top = Topology(vehicle)
+        self.params = self.top.params
+        self.scenario_paths = ("speed",) + tuple(
+            f"{side}.{name}" for side in ("left", "right") for name in SCENARIO_NUMBERS
+            if isinstance(getattr(getattr(scenario, side), name, None), (int, float))
+        )
+        s = vehicle.springs
+        self._left = {kind: np.array([(x.lower == GROUND) == (kind == "primary") and x.at[1] > 0 for x in s])
+                      for kind in ("primary", "secondary")}
+        self._right = {kind: np.array([(x.lower == GROUND) == (kind == "primary") and x.at[1] < 0 for x in s])
+                       for kind in ("primary", "secondary")}
+        self._k_cols = np.array([self.params.index(f"springs.{x.name}.k") for x in s])
+
+    @property
+    def paths(self) -> tuple[str, ...]:
+        return self.params.paths + self.scenario_paths + RATIOS
+
+    def check(self, path: str) -> None:
+        if path not in self.paths:
+            raise InputError("--param", f"no parameter {path!r}; valid paths are: {', '.join(self.paths)}")
+
+    def current(self, path: str) -> float:
+        self.check(path)
+        if path in self.params.paths:
+            return float(self.params.values[self.params.index(path)])
+        if path == "speed":
+            return float(self.scenario.speed)
+        if path in ("secondary.lr_ratio", "primary.lr_ratio"):
+            return 1.0
+        if path == "excitation.lr_ratio":
+            return self._excitation_ratio()
+        side, name = path.split(".")
+        return float(getattr(getattr(self.scenario, side), name))
+
+    def _excitation_ratio(self) -> float:
+        left, right = self.scenario.left, self.scenario.right
+        key = "height" if hasattr(left, "height") and getattr(left, "height", None) is not None else "amplitude"
+        if not hasattr(left, key) or left.random:
+            raise InputError("--param", "excitation.lr_ratio needs a left profile with a height or amplitude")
+        if isinstance(right, Flat):
+            return 0.0
+        same = right.model_copy(update={key: getattr(left, key)}) == left
+        if not same:
+            raise InputError("--param", "excitation.lr_ratio needs the right profile flat or the left shape scaled")
+        return float(getattr(right, key) / getattr(left, key))
+
+    # -- building variants -----------------------------------------------------------
+    def vehicle_values(self, paths, values: np.ndarray) -> np.ndarray:
+        """(B, P) vehicle parameter arrays for variants given on `paths`."""
+        B = values.shape[0]
+        out = np.repeat(self.params.values[None], B, axis=0)
+        for j, path in enumerate(paths):
+            if path in self.params.paths:
+                out[:, self.params.index(path)] = values[:, j]
+            elif path in ("secondary.lr_ratio", "primary.lr_ratio"):
+                kind = path.split(".")[0]
+                r = values[:, j][:, None]
+                cols = self._k_cols
+                out[:, cols] *= np.where(self._left[kind], 2 * r / (1 + r), 1.0)
+                out[:, cols] *= np.where(self._right[kind], 2 / (1 + r), 1.0)
+        return out
+
+    def scenario_for(self, paths, row) -> object:
+        """The scenario of one variant (only the scenario paths of `row` matter)."""
+        sc = self.scenario
+        upd: dict = {}
+        for path, value in zip(paths, row):
+            if path == "speed":
+                upd["speed"] = float(value)
+            elif path == "excitation.lr_ratio":
+                left = sc.left
+                key = "height" if getattr(left, "height", None) is not None else "amplitude"
+                upd["right"] = left.model_copy(update={key: getattr(left, key) * float(value)})
+            elif path in self.scenario_paths:
+                side, name = path.split(".")
+                prof = upd.get(side, getattr(sc, side))
+                upd[side] = prof.model_copy(update={name: float(value)})
+        return sc.model_copy(update=upd) if upd else sc
+
+    def invalid(self, vvals: np.ndarray, paths, values: np.ndarray) -> list[str]:
+        """A reason per variant ('' when physically valid)."""
+        p = self.params
+        reasons = np.full(vvals.shape[0], "", dtype=object)
+        for i, path in enumerate(p.paths):
+            key = path.rsplit(".", 1)[-1]
+            if key in ("k", "c", "Jx", "Jy") or (key == "mass" and path.startswith("bodies.")):
+                bad = ~(vvals[:, i] > 0)
+                reasons[bad & (reasons == "")] = f"{path} <= 0"
+            if key == "mass" and path.startswith("wheels."):
+                reasons[(vvals[:, i] < 0) & (reasons == "")] = f"{path} < 0"
+        for b in self.vehicle.bodies:
+            if "phix" in b.dofs and "phiy" in b.dofs:
+                base = f"bodies.{b.name}"
+                D, Jx, Jy = (vvals[:, p.index(f"{base}.{k}")] for k in ("Dxy", "Jx", "Jy"))
+                bad = ~(np.abs(D) < np.sqrt(np.clip(Jx * Jy, 0, None)))
+                reasons[bad & (reasons == "")] = f"{base}: |Dxy| >= sqrt(Jx Jy)"
+        for j, path in enumerate(paths):
+            if path in ("speed", *RATIOS) or path.endswith((".length", ".wavelength")):
+                bad = ~(values[:, j] > 0) if path != "excitation.lr_ratio" else ~np.isfinite(values[:, j])
+                if path in ("secondary.lr_ratio", "primary.lr_ratio", "speed") or path.endswith("length"):
+                    reasons[bad & (reasons == "")] = f"{path} <= 0"
+        return list(reasons)
+
+
+@dataclass(frozen=True)
+class VariantTable:
+    """Figures of every variant: the columns of a sweep table."""
+
+    paths: tuple[str, ...]
+    values: np.ndarray  # (B, k)
+    worst_ratio: np.ndarray
+    worst_wheel: np.ndarray  # names
+    min_load_n: np.ndarray
+    t_worst_s: np.ndarray
+    s_worst_m: np.ndarray
+    contact_lost: np.ndarray
+    invalid: np.ndarray  # reasons, '' when valid
+
+    def columns(self) -> dict:
+        cols = {p: self.values[:, j] for j, p in enumerate(self.paths)}
+        cols.update(worst_ratio=self.worst_ratio, worst_wheel=self.worst_wheel, min_load_n=self.min_load_n,
+                    t_worst_s=self.t_worst_s, s_worst_m=self.s_worst_m, contact_lost=self.contact_lost,
+                    invalid=self.invalid)
+        return cols
+
+
+def evaluate(space: ParameterSpace, paths, values, progress=None, reference: str = "wheel") -> VariantTable:
+    """Worst unloading ratio, worst wheel, minimum load and contact of each variant.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+    paths : sequence of str
+    values : array_like (B, len(paths))
+    progress : callable(int), optional
+        Called with the number of variants just finished.
+    reference : {"wheel", "axle"}
+        Q0 of dQ/Q0: each wheel's own static load (SPEC), or its axle's mean
+        (EN 14363 practice: the static imbalance of an off-centre load counts).
+    """
+    paths = tuple(paths)
+    for p in paths:
+        space.check(p)
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    B = values.shape[0]
+    vvals = space.vehicle_values(paths, values)
+    reasons = np.array(space.invalid(vvals, paths, values), dtype=object)
+    sc_cols = [j for j, p in enumerate(paths) if p in space.scenario_paths or p == "excitation.lr_ratio"]
+    top = space.top
+    X = np.array([s.at[0] for s in top.supports])
+    base = space.scenario
+    speeds = values[:, paths.index("speed")] if "speed" in paths else np.array([base.speed])
+    v_min = float(np.min(speeds[speeds > 0])) if np.any(speeds > 0) else float(base.speed)
+    duration = base.duration
+    if duration is None:
+        end = base.profile_end()
+        if not np.isfinite(end):
+            raise InputError("duration", "is required for a profile with no end (harmonic or random)")
+        duration = (end + 50.0 - X.min()) / v_min
+    t = np.arange(int(round(duration / base.dt)) + 1) * base.dt
+    out = {k: np.full(B, np.nan) for k in ("ratio", "min", "t", "s")}
+    wheel = np.full(B, "", dtype=object)
+    lost = np.zeros(B, dtype=bool)
+    valid = np.nonzero(reasons == "")[0]
+    # where each support meets the track: at its first spring (moving a ground spring moves
+    # the support; a ground damper follows its wheel's support)
+    sup_cols = _support_position_columns(space)
+    positions = vvals[:, sup_cols]  # (B, n_supports, 2)
+    # group the valid variants by scenario and support positions (one set of inputs per group)
+    groups: dict = {}
+    for i in valid:
+        key = (tuple(values[i, sc_cols]), positions[i].tobytes())
+        groups.setdefault(key, []).append(i)
+    for (key, _), members in groups.items():
+        sc = space.scenario_for([paths[j] for j in sc_cols], key) if sc_cols else base
+        sc = with_extent(sc, X.min() - 1.0, sc.speed * t[-1] + X.max() + 1.0)
+        pos = positions[members[0]]
+        supports = [s.__class__(s.name, (float(p[0]), float(p[1])), s.wheel) for s, p in zip(top.supports, pos)]
+        h, hd, _ = support_inputs(sc, supports, t)
+        members = np.array(members)
+        for k0 in range(0, len(members), SUB_BATCH):
+            idx = members[k0:k0 + SUB_BATCH]
+            ex = wheel_load_extremes(top, vvals[idx], h[None], hd[None], base.dt)
+            ratio = ex.ratio(reference)
+            w = np.argmax(ratio, axis=1)
+            rows = np.arange(len(idx))
+            out["ratio"][idx] = ratio[rows, w]
+            out["min"][idx] = ex.min_load[rows, w]
+            tw = t[ex.argmin[rows, w]]
+            out["t"][idx] = tw
+            out["s"][idx] = sc.speed * tw + ex.positions[w, 0]
+            wheel[idx] = np.array(ex.wheels, dtype=object)[w]
+            lost[idx] = np.any(ex.min_load <= 0, axis=1)
+            if progress:
+                progress(len(idx))
+    if progress and len(valid) < B:
+        progress(B - len(valid))
+    return VariantTable(paths, values, out["ratio"], wheel, out["min"], out["t"], out["s"], lost, reasons)
+
+
+def _support_position_columns(space: ParameterSpace) -> np.ndarray:
+    """(n_supports, 2) parameter columns of at.x, at.y of each support's first link."""
+    from asymdyn.vehicle.assemble import _supports
+
+    _, s_idx, d_idx = _supports(space.vehicle)
+    cols = []
+    for j in range(len(space.top.supports)):
+        hit = np.nonzero(s_idx == j)[0]
+        group, link = ("springs", space.vehicle.springs[hit[0]]) if hit.size else \
+            ("dampers", space.vehicle.dampers[np.nonzero(d_idx == j)[0][0]])
+        cols.append([space.params.index(f"{group}.{link.name}.at.{a}") for a in "xy"])
+    return np.array(cols, dtype=int)
+
+
+@dataclass(frozen=True)
+class PermissibleRange:
+    """The interval of one parameter, around its current value, in which the vehicle is safe."""
+
+    param: str
+    value: float
+    range: tuple[float, float]
+    permissible: tuple[float | None, float | None]
+    limit: float
+    critical: tuple[dict | None, dict | None]
+    scan: VariantTable = field(repr=False)
+    safe_now: bool = True
+
+    def document(self) -> dict:
+        return {"param": self.param, "value": self.value, "range": list(self.range),
+                "permissible": list(self.permissible), "limit": self.limit, "critical": list(self.critical),
+                "safe_at_current_value": self.safe_now,
+                "scan": {"values": self.scan.values[:, 0].tolist(),
+                         "worst_ratio": [None if np.isnan(x) else float(x) for x in self.scan.worst_ratio]}}
+
+
+def _unsafe(table: VariantTable, limit: float) -> np.ndarray:
+    r = table.worst_ratio
+    return (table.invalid != "") | np.isnan(r) | (r > limit) | table.contact_lost
+
+
+def permissible_range(space: ParameterSpace, path: str, lo: float, hi: float, limit: float = EN14363_LIMIT,
+                      points: int = 41, refine: int = 3, progress=None, reference: str = "wheel",
+                      scan: VariantTable | None = None) -> PermissibleRange:
+    """Both ends of the safe interval of `path` inside [lo, hi] around its current value.
+
+    A batched scan of `points` values, then, on each side, the first unsafe point
+    from the current value brackets the end, refined `refine` times by 16 points
+    in the bracket (each refinement one batch). The end reported is the last safe
+    value found; ``None`` when the range's end is reached safely.
+    """
+    x0 = space.current(path)
+    grid = range_grid(space, path, lo, hi, points)
+    if scan is None:
+        scan = evaluate(space, [path], grid[:, None], progress, reference)
+    bad = _unsafe(scan, limit)
+    i0 = int(np.nonzero(grid == x0)[0][0])
+    if bad[i0]:
+        return PermissibleRange(path, x0, (lo, hi), (None, None), limit, (None, None), scan, safe_now=False)
+    ends, crit = [], []
+    for direction in (-1, 1):
+        idx = np.arange(i0, -1, -1) if direction < 0 else np.arange(i0, len(grid))
+        first_bad = next((k for k in idx if bad[k]), None)
+        if first_bad is None:
+            ends.append(None)
+            crit.append(None)
+            continue
+        safe_x, bad_x = grid[first_bad - direction], grid[first_bad]
+        for _ in range(refine):
+            inner = np.linspace(safe_x, bad_x, 18)[1:-1]
+            t = evaluate(space, [path], inner[:, None], progress, reference)
+            b = _unsafe(t, limit)
+            k = int(np.argmax(b)) if b.any() else None
+            if k is None:
+                safe_x = inner[-1]
+            else:
+                bad_x = inner[k]
+                safe_x = inner[k - 1] if k > 0 else safe_x
+        at = evaluate(space, [path], np.array([[safe_x]]), reference=reference)
+        ends.append(float(safe_x))
+        crit.append({"value": float(safe_x), "wheel": str(at.worst_wheel[0]),
+                     "max_unloading_ratio": float(at.worst_ratio[0]), "t_worst_s": float(at.t_worst_s[0]),
+                     "s_worst_m": float(at.s_worst_m[0]), "first_unsafe_value": float(bad_x)})
+    return PermissibleRange(path, x0, (lo, hi), (ends[0], ends[1]), limit, (crit[0], crit[1]), scan)
+
+
+@dataclass(frozen=True)
+class AsymmetryMap:
+    """Worst unloading ratio on a grid of two parameters."""
+
+    params: tuple[str, str]
+    current: tuple[float, float]
+    a: np.ndarray
+    b: np.ndarray
+    worst_ratio: np.ndarray  # (len(b), len(a))
+    contact_lost: np.ndarray
+    limit: float
+    table: VariantTable = field(repr=False)
+
+
+def asymmetry_map(space: ParameterSpace, pa: str, ra, pb: str, rb, grid: int, limit: float = EN14363_LIMIT,
+                  progress=None, reference: str = "wheel", table: VariantTable | None = None) -> AsymmetryMap:
+    """Evaluate an N x N grid of two parameters (one batch)."""
+    a = np.linspace(*ra, grid)
+    b = np.linspace(*rb, grid)
+    A, Bg = np.meshgrid(a, b)
+    if table is None:
+        table = evaluate(space, [pa, pb], map_grid(ra, rb, grid), progress, reference)
+    ratio = table.worst_ratio.reshape(A.shape)
+    lost = table.contact_lost.reshape(A.shape)
+    return AsymmetryMap((pa, pb), (space.current(pa), space.current(pb)), a, b, ratio, lost, limit, table)
+
+
+def map_grid(ra, rb, grid: int) -> np.ndarray:
+    """The (grid^2, 2) variants of a map, first parameter fastest."""
+    if grid < 2:
+        raise InputError("--grid", f"must be >= 2, got {grid}")
+    A, Bg = np.meshgrid(np.linspace(*ra, grid), np.linspace(*rb, grid))
+    return np.column_stack([A.ravel(), Bg.ravel()])
+
+
+def range_grid(space: ParameterSpace, path: str, lo: float, hi: float, points: int = 41) -> np.ndarray:
+    """The scan of a permissible-range search: `points` values over [lo, hi] and the current one."""
+    x0 = space.current(path)
+    if not lo < hi:
+        raise InputError("--range", f"expected LO < HI, got {lo:g} {hi:g}")
+    if not lo <= x0 <= hi:
+        raise InputError("--range", f"[{lo:g}, {hi:g}] does not contain the current value {path} = {x0:g}")
+    return np.unique(np.concatenate([np.linspace(lo, hi, points), [x0]]))

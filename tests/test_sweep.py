@@ -1,0 +1,90 @@
+"""Sweeps: resumable Parquet tables, the Dask path, the CLI."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from asymdyn import preset
+from asymdyn.errors import InputError
+from asymdyn.sweep import run_sweep
+from asymdyn.vehicle.asymmetry import ParameterSpace, map_grid
+from asymdyn.vehicle.scenarios import builtin_scenario
+
+PATHS = ["bodies.body.cog.y", "secondary.lr_ratio"]
+
+
+@pytest.fixture(scope="module")
+def space():
+    sc = builtin_scenario("bump-left").model_copy(update={"duration": 1.5})
+    return ParameterSpace(preset("paper-9dof-asymmetric"), sc)
+
+
+def test_resume_recomputes_nothing_and_gives_the_identical_table(space, tmp_path, monkeypatch):
+    values = map_grid((-0.3, 0.3), (0.5, 2.0), 6)
+    full = run_sweep(space, PATHS, values, store=tmp_path / "a", chunk=8, progress=False)
+    # an interrupted sweep: only some chunks made it to disk
+    run_sweep(space, PATHS, values, store=tmp_path / "b", chunk=8, progress=False)
+    parts = sorted((tmp_path / "b").glob("part-*.parquet"))
+    for p in parts[1::2]:
+        p.unlink()
+    import asymdyn.sweep as sweep
+
+    calls = []
+    real = sweep.evaluate
+    monkeypatch.setattr(sweep, "evaluate", lambda *a, **k: calls.append(len(a[2])) or real(*a, **k))
+    again = run_sweep(space, PATHS, values, store=tmp_path / "b", resume=True, chunk=8, progress=False)
+    assert sum(calls) == 8 * len(parts[1::2]) - (8 - len(values) % 8) * (parts[-1] in parts[1::2])
+    for name in ("worst_ratio", "min_load_n", "t_worst_s", "contact_lost"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(full, name))
+    np.testing.assert_array_equal(again.worst_wheel, full.worst_wheel)
+    table = pq.read_table(tmp_path / "b")  # one dataset any Parquet reader can query
+    assert table.num_rows == len(values) and set(PATHS) <= set(table.column_names)
+
+
+def test_store_guards(space, tmp_path):
+    values = map_grid((-0.1, 0.1), (0.9, 1.1), 2)
+    run_sweep(space, PATHS, values, store=tmp_path / "s", progress=False)
+    with pytest.raises(InputError, match="already holds a sweep"):
+        run_sweep(space, PATHS, values, store=tmp_path / "s", progress=False)
+    with pytest.raises(InputError, match="written for other inputs"):
+        run_sweep(space, PATHS, values * 1.01, store=tmp_path / "s", resume=True, progress=False)
+
+
+def test_dask_local_cluster_equals_serial(space):
+    values = map_grid((-0.3, 0.3), (0.5, 2.0), 5)
+    serial = run_sweep(space, PATHS, values, chunk=5, progress=False)
+    dask = run_sweep(space, PATHS, values, chunk=5, workers=2, progress=False)
+    np.testing.assert_array_equal(serial.worst_ratio, dask.worst_ratio)
+    np.testing.assert_array_equal(serial.worst_wheel, dask.worst_wheel)
+
+
+def test_unreachable_scheduler_is_a_clear_error(space):
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match="cannot reach a Dask scheduler"):
+        run_sweep(space, PATHS, map_grid((-0.1, 0.1), (0.9, 1.1), 2), scheduler="tcp://127.0.0.1:9", progress=False)
+    assert time.perf_counter() - t0 < 30
+
+
+def test_killed_cli_sweep_resumes_to_the_same_table(tmp_path):
+    args = [sys.executable, "-m", "asymdyn.cli", "asymmetry", "paper-9dof-asymmetric", "bump-left",
+            "--param", "bodies.body.cog.y", "--range", "-0.5", "0.5", "--param", "left.height", "--range", "0", "0.06",
+            "--grid", "30", "--json"]
+    proc = subprocess.Popen(args + ["--out", str(tmp_path / "k")], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.time() + 60
+    while time.time() < deadline and len(list((tmp_path / "k").glob("part-*.parquet"))) < 2:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    done = len(list((tmp_path / "k").glob("part-*.parquet")))
+    assert 0 < done < 15 or proc.returncode == 0
+    if proc.returncode != 0:
+        assert proc.returncode == 2 and b"rerun with --resume" in err and b"Traceback" not in err
+    resumed = subprocess.run(args + ["--out", str(tmp_path / "k"), "--resume"], capture_output=True, check=True)
+    clean = subprocess.run(args, capture_output=True, check=True)
+    assert json.loads(resumed.stdout) == json.loads(clean.stdout)
