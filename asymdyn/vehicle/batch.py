@@ -190,15 +190,47 @@ def wheel_load_extremes(top: Topology, values: np.ndarray, h: np.ndarray, hd: np
     E = np.exp(lam * dt)
     p1, p2 = _phi(lam * dt)
     bn, bp = dt * p2, dt * (p1 - p2)
-    r = WB @ hT  # (B, modes, N) modal inputs
+    N = hT.shape[-1]
+    # the inputs act only inside a window (a bump): before it the vehicle rests (when it
+    # starts at rest), after it the modes decay freely, z[k] = E^(k - k1) z[k1] -- no scan there
+    active = np.nonzero(np.any(hT != 0, axis=(0, 1)) | np.any(hd != 0, axis=(0, 2)))[0]
+    at_rest = not np.any(z0)
+    k0 = int(active[0]) if (active.size and at_rest) else 0
+    k1 = min(int(active[-1]) + 2, N) if active.size else 1
+    r = WB @ hT[..., k0:k1]  # (B, modes, window) modal inputs
     u = np.empty_like(r)
-    u[..., 0] = z0
+    u[..., 0] = z0 if k0 == 0 else bn * r[..., 0]
     np.multiply(bn[..., None], r[..., 1:], out=u[..., 1:])
     u[..., 1:] += bp[..., None] * r[..., :-1]
     z = _scan(E, u)
-    Q = (CV @ z).real
-    Q += Q0[..., None]
-    Q += Dh @ hT
-    Q += Dhd @ np.swapaxes(hd, 1, 2)
-    return Extremes(top.wheels, top.positions, Q0, Q.min(axis=-1), Q.max(axis=-1), Q.argmin(axis=-1),
-                    axle_groups(top.positions))
+    Qw = (CV @ z).real + Dh @ hT[..., k0:k1] + Dhd @ np.swapaxes(hd, 1, 2)[..., k0:k1] + Q0[..., None]
+    qmin, qmax, amin = Qw.min(axis=-1), Qw.max(axis=-1), Qw.argmin(axis=-1) + k0
+    if k0 > 0:  # at rest before the window: the static loads
+        amin = np.where(Q0 < qmin, 0, amin)
+        qmin, qmax = np.minimum(qmin, Q0), np.maximum(qmax, Q0)
+    if k1 < N and not (np.any(hT[..., k1:]) or np.any(hd[..., k1:])):
+        # free decay after the window: |Q - Q0| <= sum_m |CV z_m| |E_m|^j bounds what is left, so
+        # the samples are needed only until that envelope cannot reach a new extreme
+        zc = z[..., -1]
+        amp = np.abs(CV) * np.abs(zc)[:, None, :]  # (B, nw, modes)
+        decay = np.abs(E)[:, None, :]
+        j = np.arange(1, N - k1 + 1)
+        margin = np.minimum(Q0 - qmin, qmax - Q0)  # (B, nw)
+        coarse = j[::64]
+        env = np.einsum("bwm,bwmj->bwj", amp, decay[..., None] ** coarse)
+        still = np.any(env >= margin[..., None], axis=(0, 1))
+        stop = int(coarse[np.nonzero(still)[0][-1]] + 64) if still.any() else 0
+        j = j[:min(stop, len(j))]
+        if len(j):
+            zf = zc[..., None] * np.exp(np.log(E)[..., None] * j)
+            Qf = (CV @ zf).real + Q0[..., None]
+            fmin = Qf.min(axis=-1)
+            amin = np.where(fmin < qmin, Qf.argmin(axis=-1) + k1, amin)
+            qmin, qmax = np.minimum(qmin, fmin), np.maximum(qmax, Qf.max(axis=-1))
+    elif k1 < N:
+        Qf = (CV @ (z[..., -1:] * np.exp(np.log(E)[..., None] * np.arange(1, N - k1 + 1)))).real \
+            + Dh @ hT[..., k1:] + Dhd @ np.swapaxes(hd, 1, 2)[..., k1:] + Q0[..., None]
+        fmin = Qf.min(axis=-1)
+        amin = np.where(fmin < qmin, Qf.argmin(axis=-1) + k1, amin)
+        qmin, qmax = np.minimum(qmin, fmin), np.maximum(qmax, Qf.max(axis=-1))
+    return Extremes(top.wheels, top.positions, Q0, qmin, qmax, amin, axle_groups(top.positions))
