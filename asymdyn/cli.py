@@ -26,15 +26,18 @@ out.width = max(out.width, 120)  # tables stay readable when piped (rich default
 err = Console(stderr=True, highlight=False)
 
 
+def _resolve(spec: str, what: str, builtin_names, builtin, load):
+    """A file if one exists at `spec`, else the built-in of that name."""
+    if Path(spec).exists():
+        return load(spec)
+    if spec in builtin_names():
+        return builtin(spec)
+    raise InputError(what, f"{spec!r}: no such file, nor a built-in one ({', '.join(builtin_names())})")
+
+
 def _vehicle(spec: str):
     """A vehicle file, or the name of a preset."""
-    if Path(spec).exists() or spec not in presets.preset_names():
-        if not Path(spec).exists():
-            raise InputError(
-                "VEHICLE", f"{spec!r}: no such file, nor a preset ({', '.join(presets.preset_names())})"
-            )
-        return load_vehicle(spec)
-    return presets.preset(spec)
+    return _resolve(spec, "VEHICLE", presets.preset_names, presets.preset, load_vehicle)
 
 
 def _scenario(spec: str):
@@ -42,13 +45,7 @@ def _scenario(spec: str):
     from asymdyn.vehicle import scenarios
     from asymdyn.vehicle.excitation import load_scenario
 
-    if Path(spec).exists() or spec not in scenarios.scenario_names():
-        if not Path(spec).exists():
-            raise InputError(
-                "SCENARIO", f"{spec!r}: no such file, nor a built-in scenario ({', '.join(scenarios.scenario_names())})"
-            )
-        return load_scenario(spec)
-    return scenarios.builtin_scenario(spec)
+    return _resolve(spec, "SCENARIO", scenarios.scenario_names, scenarios.builtin_scenario, load_scenario)
 
 
 def _emit_json(doc: dict) -> None:

@@ -65,7 +65,7 @@ def main() -> None:
     serial = run_sweep(space, PATHS, values, progress=False)
     t_serial = time.perf_counter() - t0
 
-    from distributed import Client, LocalCluster
+    from distributed import LocalCluster
 
     t0 = time.perf_counter()
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)

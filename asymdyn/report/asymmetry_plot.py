@@ -11,15 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def _save(fig, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+from asymdyn.report.figures import save_figure  # noqa: E402
 
 
 def plot_range(result, path) -> Path:
@@ -39,7 +31,7 @@ def plot_range(result, path) -> Path:
     ax.set_title(f"permissible {result.param}: [{_fmt(lo)}, {_fmt(hi)}]")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _fmt(v):
@@ -63,4 +55,4 @@ def plot_map(result, path) -> Path:
     ax.set_title(f"safe region: max dQ/Q0 <= {result.limit:g} (red contour)")
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)

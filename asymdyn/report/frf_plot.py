@@ -10,6 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from asymdyn.report.figures import save_figure  # noqa: E402
+
 
 def plot_frf(f_hz: np.ndarray, H: np.ndarray, names, units, natural_hz: np.ndarray, path, title: str = "") -> Path:
     """|H| of each output from the left and right profile, log-log, natural frequencies dotted.
@@ -29,10 +31,4 @@ def plot_frf(f_hz: np.ndarray, H: np.ndarray, names, units, natural_hz: np.ndarr
     axes[0, 0].set_title(title or "frequency response (natural frequencies dotted)")
     axes[-1, 0].set_xlabel("frequency (Hz)")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return save_figure(fig, path, dpi=100)

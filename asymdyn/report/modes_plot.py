@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from asymdyn.report.figures import save_figure  # noqa: E402
+
 from asymdyn.vehicle.assemble import System, point_rows  # noqa: E402
 from asymdyn.vehicle.modal import Modes  # noqa: E402
 from asymdyn.vehicle.model import GROUND  # noqa: E402
@@ -85,10 +87,4 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
             ax.legend(fontsize=6, loc="upper left")
     fig.suptitle(f"{vehicle.name}: natural modes (undeformed dashed)", fontsize=11)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return save_figure(fig, path, dpi=110)

@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from asymdyn.report.figures import save_figure  # noqa: E402
+
 
 def plot_response(response, path: str | Path) -> Path:
     """Three panels: track profiles, wheel loads against time, body accelerations."""
@@ -56,10 +58,4 @@ def plot_response(response, path: str | Path) -> Path:
     ax.set_title("body accelerations")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return save_figure(fig, path, dpi=100)

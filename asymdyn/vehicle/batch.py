@@ -116,7 +116,6 @@ def _scan(E: np.ndarray, u: np.ndarray, growth: float = 1e6) -> np.ndarray:
     j = np.arange(L)
     up = np.exp(logE[..., None] * j)  # E^j
     down = np.exp(-logE[..., None] * j)  # E^-j
-    EL = np.exp(logE * L)
     c = np.zeros(u.shape[:-1], dtype=complex)
     for b in range(nb):  # one step per block of L samples, not per sample
         sl = slice(b * L, min((b + 1) * L, N))

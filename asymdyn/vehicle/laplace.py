@@ -80,11 +80,7 @@ def characteristic_polynomial(vehicle: Vehicle) -> CharacteristicPolynomial:
     >>> cp.coefficients, cp.frequencies()[0].tolist()
     ([1, 25], [5.0])
     """
-    params = Parameters.of(vehicle)
-    values = np.array([exact(x) for x in params.values], dtype=object)
-    mats = assemble_batch(vehicle, values[None])
-    M = sp.Matrix(mats.M[0])
-    K = sp.Matrix(mats.K[0])
+    M, K = _exact_matrices(vehicle)
     n = M.rows
     D = sp.diag(*[1 / M[i, i] for i in range(n)])
     C_A = (D * M).det(method="bareiss")

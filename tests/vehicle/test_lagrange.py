@@ -16,7 +16,7 @@ def _paper_energy(typo_b014=False):
     """The paper's eqs. (3a), (3b), (4) with SPEC's corrections, written out by hand."""
     S = lambda n, **kw: sp.Symbol(n, **(kw or P))  # noqa: E731
     fx, fy, w, w1, w2, fx1, fy1, fx2, fy2 = q = sp.symbols("phix phiy w w1 w2 phix1 phiy1 phix2 phiy2")
-    ex, ey = S("e_x", real=True), S("e_y", real=True)
+    ey = S("e_y", real=True)  # e_x enters no lever of the paper model (springs on the centre lines)
     V, h = 0, {}
     for j, (wj, fxj, fyj) in ((1, (w1, fx1, fy1)), (2, (w2, fx2, fy2))):
         for k, (sx, sy) in {1: (1, 1), 2: (-1, 1), 3: (-1, -1), 4: (1, -1)}.items():
@@ -61,7 +61,7 @@ def _mechanics_matrices(vehicle):
     N = me.ReferenceFrame("N")
     O = me.Point("O")
     O.set_vel(N, 0)
-    q, z, T = [], {}, 0
+    q, T = [], 0
     frames = {}
     for b in vehicle.bodies:
         c = {d: (me.dynamicsymbols(f"{b.name}_{d}") if d in b.dofs else 0) for d in ("w", "phix", "phiy")}

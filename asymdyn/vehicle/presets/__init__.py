@@ -8,10 +8,9 @@
 from __future__ import annotations
 
 import os
-from importlib import resources
 from pathlib import Path
 
-from asymdyn.errors import InputError
+from asymdyn import resources
 
 DEFAULT = "paper-9dof-asymmetric"
 
@@ -24,15 +23,12 @@ def preset_names() -> tuple[str, ...]:
     >>> preset_names()
     ('paper-9dof', 'paper-9dof-asymmetric', 'road-2axle')
     """
-    files = resources.files(__name__).iterdir()
-    return tuple(sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml")))
+    return resources.names(__name__)
 
 
 def preset_text(name: str) -> str:
     """The TOML text of a preset, comments included."""
-    if name not in preset_names():
-        raise InputError("preset", f"unknown preset {name!r}; presets are {list(preset_names())}")
-    return resources.files(__name__).joinpath(f"{name}.toml").read_text(encoding="utf-8")
+    return resources.text(__name__, name, "preset")
 
 
 def preset(name: str = DEFAULT):

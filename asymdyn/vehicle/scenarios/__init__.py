@@ -2,22 +2,18 @@
 
 from __future__ import annotations
 
-from importlib import resources
 
-from asymdyn.errors import InputError
+from asymdyn import resources
 
 DEFAULT = "bump-left"
 
 
 def scenario_names() -> tuple[str, ...]:
-    files = resources.files(__name__).iterdir()
-    return tuple(sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml")))
+    return resources.names(__name__)
 
 
 def scenario_text(name: str) -> str:
-    if name not in scenario_names():
-        raise InputError("scenario", f"unknown scenario {name!r}; built-in scenarios are {list(scenario_names())}")
-    return resources.files(__name__).joinpath(f"{name}.toml").read_text(encoding="utf-8")
+    return resources.text(__name__, name, "scenario")
 
 
 def builtin_scenario(name: str = DEFAULT):
