@@ -1,0 +1,195 @@
+"""The matrix ("screw") equations of the carrier (seed 001 eqs. 2-11, SPEC B.2).
+
+    K1 = Theta1 + sum_p Lp Theta_p Lp^T + sum_s Ls Theta_s Ls^T + Lambda
+    Z1 = K1 V + sum_s Ls Theta_s f_s phi_s',           f_s = (0, e1)
+    K1 V' + M1 V + sum_s (I_s phi_s'' + J_s phi_s') = F1
+    M1 = Phi K1 + K1*,  K1* = sum_s Ls ([<e1>] Theta_s - Theta_s [<e1>]) Ls^T phi_s'
+    I_s = Ls Theta_s f_s,  J_s = (Phi Ls + Ls [<e1>] phi_s') Theta_s f_s
+
+V = (v, omega) of O1 with components in E1, linear first; ``'`` of a vector is the
+derivative of its E1 components. In generalized coordinates q1 = (O1 in E0, angles):
+``I1 q1'' + J1 q1' + I q'' + J q' = F1`` with ``I1 = K1 A``, ``J1 = K1 D + M1 A``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from asymdyn.carrier.added_mass import added_mass_matrix
+from asymdyn.carrier.model import CarrierSystem
+from asymdyn.rigid.inertia import mises_inertia
+from asymdyn.rigid.rotation import elementary, kinematic_matrices, orientation
+from asymdyn.rigid.spatial import block_skew, force_cross, screw_transform
+
+F_SPIN = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0])  # f_s = (0, e1)
+E1_BLOCK = block_skew([1.0, 0.0, 0.0])  # [<e1>]
+
+
+@dataclass(frozen=True, eq=False)
+class Assembled:
+    """What does not change during a motion: inertias in E1, flywheel placements, forces."""
+
+    system: CarrierSystem
+    Theta_fixed: np.ndarray  # carrier + instruments about O1 in E1
+    Lambda: np.ndarray  # added masses about O1 in E1
+    fw_origin: np.ndarray  # (m, 3)
+    fw_axis: np.ndarray  # (m, 3, 3): C3(psi_s) C2(theta_s)
+    fw_theta: np.ndarray  # (m, 6, 6) about O_s in Es
+    fw_mass: np.ndarray
+    fw_cog: np.ndarray  # (m, 3) in Es
+    fixed_masses: np.ndarray  # (k,)
+    fixed_cogs: np.ndarray  # (k, 3) in E1
+    buoyancy: float  # rho V
+    buoyancy_center: np.ndarray
+    mounts_at: np.ndarray  # (j, 3)
+    mounts_k: np.ndarray
+    mounts_c: np.ndarray
+    gravity: np.ndarray
+
+    @property
+    def m(self) -> int:
+        return len(self.fw_mass)
+
+
+def assemble_carrier(system: CarrierSystem) -> Assembled:
+    """Constant parts of the equations: the carrier's and instruments' Mises inertias
+    about O1, the added masses, the flywheels' inertias in their own frames."""
+    c = system.carrier
+    Theta = mises_inertia(c.mass, c.cog, c.inertia)
+    masses, cogs = [c.mass], [np.array(c.cog)]
+    for ins in system.instruments:
+        C = orientation(system.angles, ins.orientation)
+        L = screw_transform(ins.at, C)
+        Theta = Theta + L @ mises_inertia(ins.mass, ins.cog, ins.inertia) @ L.T
+        masses.append(ins.mass)
+        cogs.append(np.array(ins.at) + C @ np.array(ins.cog))
+    fl = system.flywheels
+    Lam = added_mass_matrix(system.fluid) if system.fluid is not None else np.zeros((6, 6))
+    rhoV = system.fluid.density * system.fluid.volume if system.fluid is not None else 0.0
+    return Assembled(
+        system=system,
+        Theta_fixed=Theta,
+        Lambda=Lam,
+        fw_origin=np.array([f.at for f in fl], dtype=float).reshape(-1, 3),
+        fw_axis=np.array([elementary(3, f.axis[0]) @ elementary(2, f.axis[1]) for f in fl]).reshape(-1, 3, 3),
+        fw_theta=np.array([mises_inertia(f.mass, f.cog, f.inertia) for f in fl]).reshape(-1, 6, 6),
+        fw_mass=np.array([f.mass for f in fl], dtype=float),
+        fw_cog=np.array([f.cog for f in fl], dtype=float).reshape(-1, 3),
+        fixed_masses=np.array(masses),
+        fixed_cogs=np.array(cogs),
+        buoyancy=rhoV,
+        buoyancy_center=np.array(system.fluid.center if system.fluid is not None else (0.0, 0.0, 0.0)),
+        mounts_at=np.array([mt.at for mt in system.mounts], dtype=float).reshape(-1, 3),
+        mounts_k=np.array([mt.k for mt in system.mounts], dtype=float).reshape(-1, 3),
+        mounts_c=np.array([mt.c for mt in system.mounts], dtype=float).reshape(-1, 3),
+        gravity=np.array(system.gravity, dtype=float),
+    )
+
+
+def flywheel_frames(asm: Assembled, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Orientation C_s = C3(psi_s) C2(theta_s) C1(phi_s) in E1 and L_s = T [C_s], (m, 3, 3), (m, 6, 6)."""
+    Cs = asm.fw_axis @ elementary(1, np.asarray(phi, dtype=float))
+    return Cs, screw_transform(asm.fw_origin, Cs)
+
+
+@dataclass(frozen=True)
+class Equations:
+    """The seed-001 matrices at one state (components in E1)."""
+
+    K1: np.ndarray
+    M1: np.ndarray
+    I: np.ndarray  # (6, m)
+    J: np.ndarray  # (6, m)
+    F1: np.ndarray
+    V: np.ndarray
+    K1_star: np.ndarray
+    Z1: np.ndarray
+
+    def acceleration(self, phidd: np.ndarray, phid: np.ndarray) -> np.ndarray:
+        """dV/dt from eq. 8 for given flywheel accelerations and rates."""
+        rhs = self.F1 - self.M1 @ self.V - self.I @ phidd - self.J @ phid
+        return np.linalg.solve(self.K1, rhs)
+
+    def document(self, phidd, phid) -> dict:
+        return {"K1": self.K1.tolist(), "M1": self.M1.tolist(), "I": self.I.tolist(), "J": self.J.tolist(),
+                "F1": self.F1.tolist(), "V": self.V.tolist(), "acceleration": self.acceleration(phidd, phid).tolist()}
+
+
+def external_screw(asm: Assembled, position, C1, V, phi, Cs=None) -> np.ndarray:
+    """F1: weights, buoyancy and mount forces as one screw about O1 in E1."""
+    g1 = C1.T @ asm.gravity
+    if Cs is None:
+        Cs, _ = flywheel_frames(asm, phi)
+    masses = np.concatenate([asm.fixed_masses, asm.fw_mass])
+    cogs = np.vstack([asm.fixed_cogs, asm.fw_origin + np.einsum("sij,sj->si", Cs, asm.fw_cog)])
+    f = masses.sum() * g1
+    n = np.cross(cogs, g1[None, :] * masses[:, None]).sum(axis=0)
+    if asm.buoyancy:
+        fb = -asm.buoyancy * g1
+        f, n = f + fb, n + np.cross(asm.buoyancy_center, fb)
+    if len(asm.mounts_at):
+        a = asm.mounts_at
+        moved = np.asarray(position) + a @ C1.T - a  # displacement of each mount point in E0
+        vel = (V[:3] + np.cross(V[3:], a)) @ C1.T  # its velocity in E0
+        f0 = -asm.mounts_k * moved - asm.mounts_c * vel
+        f1 = f0 @ C1  # components in E1
+        f, n = f + f1.sum(axis=0), n + np.cross(a, f1).sum(axis=0)
+    return np.concatenate([f, n])
+
+
+def screw_equations(asm: Assembled, position, C1, V, phi, phid) -> Equations:
+    """K1, M1, I, J, F1 (seed eqs. 2-9) at one state."""
+    V = np.asarray(V, dtype=float)
+    phid = np.asarray(phid, dtype=float)
+    Cs, Ls = flywheel_frames(asm, phi)
+    Th = asm.fw_theta
+    K1 = asm.Theta_fixed + asm.Lambda + np.einsum("sij,sjk,slk->il", Ls, Th, Ls)
+    comm = E1_BLOCK @ Th - Th @ E1_BLOCK
+    K1s = np.einsum("sij,sjk,slk,s->il", Ls, comm, Ls, phid)
+    Phi = force_cross(V)
+    M1 = Phi @ K1 + K1s
+    ThF = Th @ F_SPIN  # (m, 6)
+    I = np.einsum("sij,sj->is", Ls, ThF)
+    J = np.einsum("ij,sjk,sk->is", Phi, Ls, ThF) + np.einsum("sij,jk,sk,s->is", Ls, E1_BLOCK, ThF, phid)
+    F1 = external_screw(asm, position, C1, V, phi, Cs)
+    Z1 = K1 @ V + I @ phid
+    return Equations(K1, M1, I, J, F1, V, K1s, Z1)
+
+
+def generalized_form(asm: Assembled, q1, q1d, phi, phid) -> dict:
+    """Eq. 11 in q1 = (O1 in E0, three angles): I1, J1 with I1 q1'' + J1 q1' + I phi'' + J phi' = F1."""
+    name = asm.system.angles
+    q1, q1d = np.asarray(q1, dtype=float), np.asarray(q1d, dtype=float)
+    A, D = kinematic_matrices(name, q1, q1d)
+    C1 = orientation(name, q1[3:])
+    eq = screw_equations(asm, q1[:3], C1, A @ q1d, phi, phid)
+    return {"I1": eq.K1 @ A, "J1": eq.K1 @ D + eq.M1 @ A, "A": A, "D": D, "equations": eq}
+
+
+def momentum_in_inertial(asm: Assembled, position, C1, Z1) -> np.ndarray:
+    """The total momentum screw about the inertial origin in E0: Z0 = L1 Z1."""
+    return screw_transform(position, C1) @ Z1
+
+
+
+def static_equilibrium(asm: Assembled, phi=None) -> np.ndarray:
+    """The pose q1 = (O1 in E0, angles) where the external screw vanishes at rest
+    (weights and buoyancy held by the mounts), flywheels at angles `phi` (default the file's)."""
+    from scipy.optimize import least_squares
+
+    from asymdyn.errors import InputError
+
+    phi = asm.system.spin_angle0 if phi is None else np.asarray(phi, dtype=float)
+    name = asm.system.angles
+    Cs, _ = flywheel_frames(asm, phi)
+
+    def residual(q):
+        return external_screw(asm, q[:3], orientation(name, q[3:]), np.zeros(6), phi, Cs)
+
+    q0 = np.concatenate([asm.system.initial.position, asm.system.initial.angles])
+    sol = least_squares(residual, q0, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    if np.abs(sol.fun).max() > 1e-6 * max(1.0, np.abs(residual(q0)).max()):
+        raise InputError("mounts", "no static equilibrium: the mounts do not hold the carrier in every direction")
+    return sol.x

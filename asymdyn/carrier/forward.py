@@ -1,0 +1,251 @@
+"""Forward motion of the carrier for given flywheel programmes (and free flywheels).
+
+The orientation is carried as a unit quaternion, so no angle sequence's singularity
+can stop a run; angles are reported in the file's sequence afterwards. Integration by
+``scipy.integrate.solve_ivp`` (DOP853); the right-hand side is eq. 8 solved for dV/dt
+(with the spin equations of free flywheels appended).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+
+from asymdyn.carrier.equations import E1_BLOCK, F_SPIN, Assembled, assemble_carrier, flywheel_frames, screw_equations
+from asymdyn.carrier.model import CarrierSystem, Free
+from asymdyn.errors import InputError
+from asymdyn.rigid.rotation import angles_from_matrix, orientation
+from asymdyn.rigid.spatial import force_cross
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a quaternion (x, y, z, w), normalised."""
+    x, y, z, w = q / np.linalg.norm(q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """dq/dt for the body-frame angular velocity omega (q = (x, y, z, w))."""
+    v, w = q[:3], q[3]
+    return np.concatenate([0.5 * (w * omega + np.cross(v, omega)), [-0.5 * v @ omega]])
+
+
+class Programme:
+    """phi_s(t), phi_s'(t), phi_s''(t) of the programmed flywheels (free ones: None)."""
+
+    def __init__(self, system: CarrierSystem, override=None):
+        self.system = system
+        self.phi0 = system.spin_angle0
+        self.funcs = []
+        for s, fw in enumerate(system.flywheels):
+            if override is not None and override[s] is not None:
+                self.funcs.append(override[s])
+            else:
+                self.funcs.append(self._programme(fw.spin, self.phi0[s]))
+        self.free = np.array([isinstance(fw.spin, Free) and (override is None or override[s] is None)
+                              for s, fw in enumerate(system.flywheels)], dtype=bool)
+
+    @staticmethod
+    def _programme(spin, phi0):
+        k = spin.kind
+        if k == "constant":
+            return lambda t: (phi0 + spin.rate * t, spin.rate, 0.0)
+        if k == "accelerating":
+            return lambda t: (phi0 + spin.rate * t + 0.5 * spin.acceleration * t * t,
+                              spin.rate + spin.acceleration * t, spin.acceleration)
+        if k == "harmonic":
+            w = 2 * np.pi * spin.frequency
+            a, p = spin.amplitude, spin.phase
+            return lambda t: (phi0 + a * (np.sin(w * t + p) - np.sin(p)), a * w * np.cos(w * t + p),
+                              -a * w * w * np.sin(w * t + p))
+        if k == "table":
+            data = _read_table(spin)
+            cs = CubicSpline(data[:, 0], data[:, 1])
+            d1, d2 = cs.derivative(1), cs.derivative(2)
+            return lambda t: (phi0 + float(cs(t)), float(d1(t)), float(d2(t)))
+        return None  # free
+
+    def __call__(self, t: float):
+        out = np.zeros((3, len(self.funcs)))
+        for s, f in enumerate(self.funcs):
+            if f is not None:
+                out[:, s] = f(t)
+        return out
+
+
+def _read_table(spin) -> np.ndarray:
+    from pathlib import Path
+
+    path = Path(spin.base) / spin.path
+    try:
+        with open(path, encoding="utf-8") as fh:
+            header = fh.readline().strip().replace(" ", "").lower()
+            data = np.loadtxt(fh, delimiter=",", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise InputError("spin.path", f"cannot read the spin table {str(path)!r}: {exc}") from None
+    if header != "t,phi" or data.shape[1] != 2 or len(data) < 4 or np.any(np.diff(data[:, 0]) <= 0):
+        raise InputError("spin.path", f"{str(path)!r}: expected a CSV 't,phi' with increasing t and >= 4 rows")
+    return data
+
+
+@dataclass(frozen=True, eq=False)
+class CarrierMotion:
+    """A forward run: an xarray Dataset (time x ...), and the assembled system."""
+
+    assembled: Assembled
+    dataset: object
+
+    def to_netcdf(self, path) -> None:
+        from pathlib import Path
+
+        path = Path(path)
+        tmp = path.with_name(f".{path.name}.tmp")
+        self.dataset.to_netcdf(tmp)
+        tmp.replace(path)
+
+
+def _accelerations(asm, prog, t, y):
+    """dV/dt and the free flywheels' phi'' at one state; also the equations and programme."""
+    m = asm.m
+    pos, quat, V = y[:3], y[3:7], y[7:13]
+    C1 = quat_to_matrix(quat)
+    p = prog(t)
+    nf = int(prog.free.sum())
+    phi, phid, phidd = p[0].copy(), p[1].copy(), p[2].copy()
+    if nf:
+        phi[prog.free] = y[13:13 + nf]
+        phid[prog.free] = y[13 + nf:13 + 2 * nf]
+    eq = screw_equations(asm, pos, C1, V, phi, phid)
+    rhs = eq.F1 - eq.M1 @ V - eq.J @ phid
+    if not nf:
+        return C1, eq, phi, phid, phidd, np.linalg.solve(eq.K1, rhs - eq.I @ phidd)
+    prog_idx, free_idx = np.nonzero(~prog.free)[0], np.nonzero(prog.free)[0]
+    rhs = rhs - eq.I[:, prog_idx] @ phidd[prog_idx]
+    Cs, Ls = flywheel_frames(asm, phi)
+    # spin equation of a free flywheel: f^T Theta_s (L_s^T V' + f phi'') =
+    #   tau + f^T P_s + f^T Theta_s [<e1>] L_s^T V phi' - f^T Phi(V_s) Theta_s V_s
+    A = np.zeros((6 + nf, 6 + nf))
+    b = np.zeros(6 + nf)
+    A[:6, :6] = eq.K1
+    A[:6, 6:] = eq.I[:, free_idx]
+    b[:6] = rhs
+    g0 = asm.gravity
+    for j, s in enumerate(free_idx):
+        Th = asm.fw_theta[s]
+        Vs = Ls[s].T @ V + F_SPIN * phid[s]
+        gs = (C1 @ Cs[s]).T @ g0
+        torque = asm.system.flywheels[s].spin.torque
+        weight = F_SPIN[3:] @ np.cross(asm.fw_cog[s], asm.fw_mass[s] * gs)
+        A[6 + j, :6] = eq.I[:, s]
+        A[6 + j, 6 + j] = F_SPIN @ Th @ F_SPIN
+        b[6 + j] = (torque + weight + F_SPIN @ Th @ E1_BLOCK @ Ls[s].T @ V * phid[s]
+                    - F_SPIN @ force_cross(Vs) @ Th @ Vs)
+    sol = np.linalg.solve(A, b)
+    phidd[free_idx] = sol[6:]
+    return C1, eq, phi, phid, phidd, sol[:6]
+
+
+def simulate_carrier(system: CarrierSystem, duration: float, dt: float = 1e-3, programmes=None,
+                     rtol: float = 1e-9, atol: float = 1e-12, q0=None, V0=None) -> CarrierMotion:
+    """Integrate the carrier's motion for the flywheel programmes of the file.
+
+    Parameters
+    ----------
+    system : CarrierSystem
+    duration, dt : float
+        s; outputs every dt.
+    programmes : list of callables t -> (phi, phi', phi''), optional
+        Override the file's programmes (None entries keep the file's); the inverse
+        problem passes its solution here.
+    q0 : (6,), optional
+        Initial (position, angles) instead of the file's; V0 initial twist.
+    """
+    if not duration > 0:
+        raise InputError("--duration", f"must be > 0 s, got {duration!r}")
+    if not dt > 0:
+        raise InputError("--dt", f"must be > 0 s, got {dt!r}")
+    asm = assemble_carrier(system)
+    prog = Programme(system, programmes)
+    init = system.initial
+    q0 = np.concatenate([init.position, init.angles]) if q0 is None else np.asarray(q0, dtype=float)
+    V0 = np.array(init.velocity, dtype=float) if V0 is None else np.asarray(V0, dtype=float)
+    from scipy.spatial.transform import Rotation
+
+    quat0 = Rotation.from_matrix(orientation(system.angles, q0[3:])).as_quat()
+    free = prog.free
+    rate0 = np.array([getattr(fw.spin, "rate", 0.0) for fw in system.flywheels])
+    y0 = np.concatenate([q0[:3], quat0, V0, prog.phi0[free], rate0[free]])
+    nf = int(free.sum())
+
+    def rhs(t, y):
+        C1, eq, phi, phid, phidd, Vd = _accelerations(asm, prog, t, y)
+        return np.concatenate([C1 @ y[7:10], quat_rate(y[3:7], y[10:13]), Vd, phid[free], phidd[free]])
+
+    t_eval = np.arange(int(round(duration / dt)) + 1) * dt
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, method="DOP853", rtol=rtol, atol=atol)
+    if not sol.success:
+        raise InputError("carrier", f"the integration failed: {sol.message}")
+    return CarrierMotion(asm, _dataset(asm, prog, system, sol.t, sol.y.T, nf))
+
+
+def _dataset(asm, prog, system, t, Y, nf):
+    import xarray as xr
+
+    from asymdyn.carrier.equations import momentum_in_inertial
+
+    N, m = len(t), asm.m
+    angles = np.zeros((N, 3))
+    phi, phid, phidd = (np.zeros((N, m)) for _ in range(3))
+    Vd = np.zeros((N, 6))
+    fw_screw = np.zeros((N, 6))
+    Z0 = np.zeros((N, 6))
+    mounts = np.zeros((N, len(asm.mounts_at), 3))
+    energy = np.zeros(N)
+    for k in range(N):  # outputs at the samples (the integration itself is solve_ivp's)
+        C1, eq, phi[k], phid[k], phidd[k], Vd[k] = _accelerations(asm, prog, t[k], Y[k])
+        angles[k] = angles_from_matrix(system.angles, C1)
+        V = Y[k, 7:13]
+        _, Ls = flywheel_frames(asm, phi[k])
+        K_fw = np.einsum("sij,sjk,slk->il", Ls, asm.fw_theta, Ls)
+        M_fw = force_cross(V) @ K_fw + eq.K1_star
+        fw_screw[k] = -(K_fw @ Vd[k] + M_fw @ V + eq.I @ phidd[k] + eq.J @ phid[k])
+        Z0[k] = momentum_in_inertial(asm, Y[k, :3], C1, eq.Z1)
+        energy[k] = 0.5 * V @ eq.K1 @ V + V @ eq.I @ phid[k] + 0.5 * np.sum(
+            phid[k] ** 2 * np.einsum("i,sij,j->s", F_SPIN, asm.fw_theta, F_SPIN))
+        if len(asm.mounts_at):
+            a = asm.mounts_at
+            moved = Y[k, :3] + a @ C1.T - a
+            vel = (V[:3] + np.cross(V[3:], a)) @ C1.T
+            mounts[k] = -asm.mounts_k * moved - asm.mounts_c * vel
+    angles = np.unwrap(angles, axis=0)
+    seq = {"ship": ["psi", "theta", "phi"], "aircraft": ["psi", "theta", "phi"], "euler": ["psi1", "phi", "psi2"]}
+    return xr.Dataset(
+        {
+            "position": (("time", "axis"), Y[:, :3], {"units": "m", "long_name": "O1 in E0"}),
+            "angles": (("time", "angle"), angles, {"units": "rad", "sequence": system.angles}),
+            "quaternion": (("time", "q"), Y[:, 3:7], {"convention": "x, y, z, w; E1 in E0"}),
+            "V": (("time", "twist"), Y[:, 7:13], {"long_name": "V = (v, omega) of O1 in E1", "units": "m/s, rad/s"}),
+            "dV": (("time", "twist"), Vd, {"units": "m/s^2, rad/s^2"}),
+            "phi": (("time", "flywheel"), phi, {"units": "rad"}),
+            "phi_rate": (("time", "flywheel"), phid, {"units": "rad/s"}),
+            "phi_acc": (("time", "flywheel"), phidd, {"units": "rad/s^2"}),
+            "flywheel_screw": (("time", "twist"), fw_screw,
+                               {"long_name": "screw the flywheels exert on the carrier about O1 in E1 (inertial part)",
+                                "units": "N, N m"}),
+            "momentum_E0": (("time", "twist"), Z0, {"long_name": "total momentum screw about the origin of E0, in E0"}),
+            "kinetic_energy": (("time",), energy, {"units": "J"}),
+            "mount_force": (("time", "mount", "axis"), mounts, {"units": "N", "long_name": "force on the carrier, E0"}),
+        },
+        coords={"time": ("time", t, {"units": "s"}), "axis": ["x", "y", "z"], "angle": seq[system.angles],
+                "twist": ["vx", "vy", "vz", "wx", "wy", "wz"], "q": ["x", "y", "z", "w"],
+                "flywheel": np.arange(m), "mount": np.arange(len(asm.mounts_at))},
+        attrs={"angles": system.angles},
+    )
+

@@ -1,0 +1,221 @@
+"""Programmed rotation (seed 001 eqs. 12-13): the flywheel programme phi_s(t) that
+makes the carrier move as prescribed.
+
+With the carrier's motion q1(t) given, eq. 11 becomes ``I phi'' + J phi' = P(t)``,
+``P = F1 - I1 q1'' - J1 q1'``, an ODE for the flywheel angles (I and J depend on phi
+and phi'). At every instant phi'' is
+
+- exactly 6 flywheels: the unique solution where det I != 0 (singular instants are
+  reported, and there the least-squares solution is used);
+- fewer than 6: no solution in general -- the least-squares phi'' and its residual;
+- more than 6: the solution of least control effort ``min |phi''|^2`` at each instant
+  (the minimum-norm solution; a trajectory-wide optimum is not sought).
+
+Every solution is run forward (:func:`simulate_carrier`) and its error against the
+prescribed motion reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+
+from asymdyn.carrier.equations import assemble_carrier, generalized_form, static_equilibrium
+from asymdyn.carrier.forward import Programme, simulate_carrier
+from asymdyn.carrier.model import CarrierSystem
+from asymdyn.errors import InputError
+from asymdyn.rigid.rotation import kinematic_matrices, singular
+
+Six = tuple[float, float, float, float, float, float]
+
+
+class Motion(BaseModel):
+    """A prescribed carrier motion q1(t) = (O1 in E0, three angles of the file's sequence).
+
+    ``kind = "harmonic"``: ``q1 = offset + amplitude sin(2 pi frequency t + phase)`` per
+    coordinate (six numbers each); ``kind = "table"``: a CSV ``t,x,y,z,a1,a2,a3``.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+    kind: str = "harmonic"
+    duration: float = Field(gt=0)
+    dt: float = Field(0.001, gt=0)
+    offset: tuple[float, ...] = (0.0,) * 6
+    amplitude: tuple[float, ...] = (0.0,) * 6
+    frequency: tuple[float, ...] = (0.0,) * 6
+    phase: tuple[float, ...] = (0.0,) * 6
+    path: str | None = None
+    relative_to: str = Field("origin", description="'origin' or 'equilibrium' (the static equilibrium pose)")
+    base: str = Field("", exclude=True)
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.kind not in ("harmonic", "table"):
+            raise ValueError(f"kind: expected 'harmonic' or 'table', got {self.kind!r}")
+        for name in ("offset", "amplitude", "frequency", "phase"):
+            if len(getattr(self, name)) != 6:
+                raise ValueError(f"{name}: expected 6 numbers (x, y, z and three angles), got {len(getattr(self, name))}")
+        if self.kind == "table" and not self.path:
+            raise ValueError("path: a table motion needs a CSV path")
+        if self.relative_to not in ("origin", "equilibrium"):
+            raise ValueError(f"relative_to: expected 'origin' or 'equilibrium', got {self.relative_to!r}")
+        return self
+
+    def functions(self, base=None):
+        """q1(t), q1'(t), q1''(t) as callables (`base` is added to q1: the equilibrium pose)."""
+        base = np.zeros(6) if base is None else np.asarray(base, dtype=float)
+        if self.kind == "harmonic":
+            o, a, f, p = (np.array(x, dtype=float) for x in (self.offset, self.amplitude, self.frequency, self.phase))
+            o = o + base
+            w = 2 * np.pi * f
+            return (lambda t: o + a * np.sin(w * t + p), lambda t: a * w * np.cos(w * t + p),
+                    lambda t: -a * w * w * np.sin(w * t + p))
+        path = Path(self.base) / self.path
+        try:
+            with open(path, encoding="utf-8") as fh:
+                header = fh.readline().strip().replace(" ", "").split(",")
+                data = np.loadtxt(fh, delimiter=",", ndmin=2)
+        except (OSError, ValueError) as exc:
+            raise InputError("path", f"cannot read the motion table {str(path)!r}: {exc}") from None
+        if len(header) != 7 or data.shape[1] != 7:
+            raise InputError("path", f"{str(path)!r}: expected 7 columns t,x,y,z,a1,a2,a3 (6 coordinates), "
+                                     f"got {data.shape[1]}")
+        cs = CubicSpline(data[:, 0], data[:, 1:] + base, axis=0)
+        d1, d2 = cs.derivative(1), cs.derivative(2)
+        return cs, d1, d2
+
+
+def load_motion(path) -> Motion:
+    from asymdyn.vehicle.files import read_toml
+
+    data = read_toml(path)
+    try:
+        return Motion.model_validate({**data, "base": str(Path(path).parent)})
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        msg = e["msg"].removeprefix("Value error, ")
+        raise InputError(".".join(str(x) for x in e["loc"]), msg) from None
+
+
+@dataclass(frozen=True, eq=False)
+class InverseSolution:
+    """The flywheel programme found, its residual and its check by a forward run."""
+
+    t: np.ndarray
+    phi: np.ndarray  # (N, m)
+    phi_rate: np.ndarray
+    phi_acc: np.ndarray
+    residual: np.ndarray  # (N,) |I phi'' + J phi' - P|
+    P_norm: np.ndarray
+    kind: str  # "exact", "least-squares", "least-effort"
+    singular_times: np.ndarray
+    forward_error_position: float  # max |O1 - prescribed| (m)
+    forward_error_angles: float  # max |angles - prescribed| (rad)
+    forward: object
+    valid_until_s: float = float("nan")
+    stop_reason: str = ""
+
+    def document(self) -> dict:
+        return {"kind": self.kind, "flywheels": self.phi.shape[1], "duration": float(self.t[-1]),
+                "max_residual": float(self.residual.max()),
+                "max_relative_residual": float((self.residual / np.maximum(self.P_norm, 1e-300)).max()),
+                "singular_times": self.singular_times.tolist()[:50],
+                "max_rate_rad_s": np.abs(self.phi_rate).max(axis=0).tolist(),
+                "max_acceleration_rad_s2": np.abs(self.phi_acc).max(axis=0).tolist(),
+                "forward_error_position_m": self.forward_error_position,
+                "forward_error_angles_rad": self.forward_error_angles,
+                "solved_until_s": self.valid_until_s, "stopped_because": self.stop_reason or None}
+
+
+def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-10, atol: float = 1e-12,
+                        verify: bool = True, functions=None) -> InverseSolution:
+    """Solve I phi'' + J phi' = P(t) for the flywheel programme, then check it forward.
+
+    `functions` (q1, q1', q1'' callables) replaces the motion file's description, e.g.
+    to prescribe a motion recorded from a forward run.
+    """
+    asm = assemble_carrier(system)
+    m = asm.m
+    if m == 0:
+        raise InputError("flywheels", "the inverse problem needs at least one flywheel")
+    base = static_equilibrium(asm) if motion.relative_to == "equilibrium" else None
+    q, qd, qdd = functions or motion.functions(base)
+    name = system.angles
+    kind = "exact" if m == 6 else ("least-squares" if m < 6 else "least-effort")
+    phi0 = system.spin_angle0
+    rate0 = Programme(system)(0.0)[1]
+    singular_at = []
+
+    def acc(t, phi, phid):
+        gf = generalized_form(asm, q(t), qd(t), phi, phid)
+        eq = gf["equations"]
+        P = eq.F1 - gf["I1"] @ qdd(t) - gf["J1"] @ qd(t)
+        b = P - eq.J @ phid
+        I = eq.I
+        if m == 6 and np.linalg.cond(I) < 1e10:
+            x = np.linalg.solve(I, b)
+        else:
+            if m == 6:
+                singular_at.append(t)
+            x = np.linalg.lstsq(I, b, rcond=None)[0]  # least squares (m < 6) or minimum norm (m > 6)
+        return x, np.linalg.norm(I @ x - b), np.linalg.norm(P)
+
+    def rhs(t, y):
+        return np.concatenate([y[m:], acc(t, y[:m], y[m:])[0]])
+
+    t_eval = np.arange(int(round(motion.duration / motion.dt)) + 1) * motion.dt
+    if any(singular(name, q(t)[3:]) for t in t_eval[:: max(1, len(t_eval) // 200)]):
+        raise InputError("motion", f"the prescribed angles reach the singularity of the {name} sequence")
+    # the programme's own dynamics can be strongly unstable (rotating imbalances): integrate
+    # while the solution stays bounded and report where it stops
+    limit = 50.0 * max(np.abs(rate0).max(), 2 * np.pi * max(np.max(motion.frequency), 1.0), 10.0)
+
+    def blow_up(t, y):
+        return limit - np.abs(y[m:]).max()
+
+    blow_up.terminal = True
+    sol = solve_ivp(rhs, (0, t_eval[-1]), np.concatenate([phi0, rate0]), t_eval=t_eval, method="DOP853",
+                    rtol=rtol, atol=atol, dense_output=True, events=blow_up)
+    if sol.t.size < 2:
+        raise InputError("motion", f"no flywheel programme: it diverges at once ({sol.message})")
+    valid_until = float(sol.t[-1])
+    stop_reason = "" if sol.status == 0 and valid_until >= t_eval[-1] - 1e-12 else (
+        "the flywheel rates leave every bound (unstable programme dynamics)" if sol.status == 1
+        else f"the integration stopped: {sol.message}")
+    phi, phid = sol.y[:m].T, sol.y[m:].T
+    out = [acc(t, a, b) for t, a, b in zip(sol.t, phi, phid)]
+    phidd = np.array([o[0] for o in out])
+    res = np.array([o[1] for o in out])
+    Pn = np.array([o[2] for o in out])
+    singular_times = np.unique(np.round(np.array(singular_at), 6)) if singular_at else np.zeros(0)
+    fwd, ep, ea = None, float("nan"), float("nan")
+    if verify:
+        shared = _Solved(sol, acc, m)
+        progs = [(lambda t, s=s: shared(t, s)) for s in range(m)]
+        A0, _ = kinematic_matrices(name, q(0.0), qd(0.0))
+        fwd = simulate_carrier(system, max(valid_until, motion.dt), motion.dt, programmes=progs, q0=q(0.0),
+                               V0=A0 @ qd(0.0), rtol=rtol, atol=atol)
+        Qp = np.array([q(t) for t in fwd.dataset.time.values])
+        ep = float(np.abs(fwd.dataset.position.values - Qp[:, :3]).max())
+        ea = float(np.abs(fwd.dataset.angles.values - Qp[:, 3:]).max())
+    return InverseSolution(sol.t, phi, phid, phidd, res, Pn, kind, singular_times, ep, ea, fwd, valid_until,
+                           stop_reason)
+
+
+class _Solved:
+    """phi, phi', phi'' of the solved programme at t, computed once per t for all flywheels."""
+
+    def __init__(self, sol, acc, m):
+        self.sol, self.acc, self.m, self.t, self.value = sol, acc, m, None, None
+
+    def __call__(self, t, s):
+        if t != self.t:
+            y = self.sol.sol(t)
+            self.t, self.value = t, (y[:self.m], y[self.m:], self.acc(t, y[:self.m], y[self.m:])[0])
+        phi, phid, phidd = self.value
+        return phi[s], phid[s], phidd[s]

@@ -1,0 +1,2 @@
+"""Rigid-body algebra shared by both jobs: skew matrices, screw transforms, rotations,
+kinematic matrices, Mises (spatial) inertia."""

@@ -1,0 +1,63 @@
+"""Skew matrices, screw transforms and cross operators (seed 001 notation, linear part first).
+
+A motion (twist) is ``V = (v, omega)``, a force or momentum screw ``Z = (p, L)``,
+both with components in one frame. ``L = T [C]`` maps a screw of a frame Ek (origin O,
+orientation C, given in E1) to E1; a twist of E1 seen in Ek is ``L^T V``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def skew(r) -> np.ndarray:
+    """<r>: the matrix with <r> x = r cross x (works on stacks (..., 3)).
+
+    Examples
+    --------
+    >>> skew([1.0, 2.0, 3.0]) @ np.array([0.0, 0.0, 1.0])
+    array([ 2., -1.,  0.])
+    """
+    r = np.asarray(r, dtype=float)
+    out = np.zeros(r.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -r[..., 2], r[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = r[..., 2], -r[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -r[..., 1], r[..., 0]
+    return out
+
+
+def screw_transform(origin, C) -> np.ndarray:
+    """L = T [C] with T = [[E, 0], [<O>, E]], [C] = diag(C, C) (seed eq. 3).
+
+    Examples
+    --------
+    >>> L = screw_transform([0.0, 1.0, 0.0], np.eye(3))
+    >>> L @ np.array([1.0, 0, 0, 0, 0, 0])   # a unit force along x at y = 1: moment -1 about z
+    array([ 1.,  0.,  0.,  0.,  0., -1.])
+    """
+    C = np.asarray(C, dtype=float)
+    L = np.zeros(C.shape[:-2] + (6, 6))
+    L[..., :3, :3] = C
+    L[..., 3:, 3:] = C
+    L[..., 3:, :3] = skew(origin) @ C
+    return L
+
+
+def block_skew(e) -> np.ndarray:
+    """[<e>] = diag(<e>, <e>)."""
+    S = skew(e)
+    out = np.zeros(S.shape[:-2] + (6, 6))
+    out[..., :3, :3] = S
+    out[..., 3:, 3:] = S
+    return out
+
+
+def force_cross(V) -> np.ndarray:
+    """Phi = [[<omega>, 0], [<v>, <omega>]]: the cross product of a twist on a force screw."""
+    V = np.asarray(V, dtype=float)
+    out = np.zeros(V.shape[:-1] + (6, 6))
+    w, v = skew(V[..., 3:]), skew(V[..., :3])
+    out[..., :3, :3] = w
+    out[..., 3:, :3] = v
+    out[..., 3:, 3:] = w
+    return out
