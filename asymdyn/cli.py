@@ -405,6 +405,112 @@ def _range_text(res) -> str:
     return "\n".join(lines)
 
 
+@cli.group("carrier")
+def carrier_group():
+    """A carrier driven by unbalanced flywheels (seed 001): equations, forward motion, inverse problem."""
+
+
+@carrier_group.command("equations")
+@click.argument("carrier_file")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+def carrier_equations_cmd(carrier_file, as_json):
+    """K1, M1, I, J, F1, V and dV/dt (eq. 8) at the initial state."""
+    from asymdyn.carrier.equations import assemble_carrier, screw_equations
+    from asymdyn.carrier.forward import Programme
+    from asymdyn.carrier.model import load_carrier
+    from asymdyn.rigid.rotation import orientation
+
+    system = load_carrier(carrier_file)
+    asm = assemble_carrier(system)
+    p = Programme(system)(0.0)
+    rates = np.array([getattr(f.spin, "rate", 0.0) if f.spin.kind == "free" else p[1][i]
+                      for i, f in enumerate(system.flywheels)])
+    init = system.initial
+    eq = screw_equations(asm, init.position, orientation(system.angles, init.angles), init.velocity,
+                         system.spin_angle0, rates)
+    doc = eq.document(p[2], rates)
+    if as_json:
+        _emit_json(doc)
+        return
+    np.set_printoptions(precision=5, suppress=False, linewidth=140)
+    for key in ("K1", "M1", "I", "J", "F1", "V", "acceleration"):
+        out.print(f"{key} =\n{np.array(doc[key])}", markup=False)
+
+
+@carrier_group.command("simulate")
+@click.argument("carrier_file")
+@click.option("--duration", type=float, required=True, help="s")
+@click.option("--dt", type=float, default=0.001, show_default=True, help="output step, s")
+@click.option("--json", "as_json", is_flag=True, help="print a JSON summary")
+@click.option("--out", "out_file", type=click.Path(dir_okay=False), help="write the time histories to netCDF")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw displacement, rotation, flywheel rates")
+def carrier_simulate_cmd(carrier_file, duration, dt, as_json, out_file, plot):
+    """Forward motion for the flywheel programmes of the file."""
+    from asymdyn.carrier.forward import simulate_carrier
+    from asymdyn.carrier.model import load_carrier
+
+    system = load_carrier(carrier_file)
+    with err.status("integrating the carrier ..."):
+        run = simulate_carrier(system, duration, dt)
+    ds = run.dataset
+    if out_file:
+        run.to_netcdf(out_file)
+        err.print(f"wrote {out_file}")
+    if plot:
+        from asymdyn.report.carrier_plot import plot_carrier
+
+        plot_carrier(ds, plot)
+        err.print(f"wrote {plot}")
+    Z = ds.momentum_E0.values
+    doc = {"duration": duration, "angles": system.angles,
+           "final": {"position": ds.position.values[-1].tolist(), "angles": ds.angles.values[-1].tolist(),
+                     "V": ds.V.values[-1].tolist(), "spin_rate": ds.phi_rate.values[-1].tolist()},
+           "max_abs": {"position": np.abs(ds.position.values).max(axis=0).tolist(),
+                       "angles": np.abs(ds.angles.values).max(axis=0).tolist(),
+                       "mount_force": np.abs(ds.mount_force.values).max(axis=(0, 1)).tolist()
+                       if ds.sizes["mount"] else [0.0, 0.0, 0.0]},
+           "momentum_E0_change": np.abs(Z - Z[0]).max(axis=0).tolist()}
+    if as_json:
+        _emit_json(doc)
+        return
+    out.print(f"{duration:g} s of motion ({system.angles} angles); final position {np.round(doc['final']['position'], 6)} m, "
+              f"angles {np.round(doc['final']['angles'], 6)} rad; max |position| {np.round(doc['max_abs']['position'], 6)} m")
+
+
+@carrier_group.command("inverse")
+@click.argument("carrier_file")
+@click.argument("motion_file")
+@click.option("--json", "as_json", is_flag=True, help="print JSON")
+@click.option("--plot", type=click.Path(dir_okay=False), help="draw the forward check and the flywheel rates")
+def carrier_inverse_cmd(carrier_file, motion_file, as_json, plot):
+    """Programmed rotation: the flywheel programme that makes the carrier move as MOTION_FILE says."""
+    from asymdyn.carrier.inverse import load_motion, programmed_rotation
+    from asymdyn.carrier.model import load_carrier
+
+    system = load_carrier(carrier_file)
+    motion = load_motion(motion_file)
+    with err.status("solving I phi'' + J phi' = P(t) by collocation, then checking it forward ..."):
+        sol = programmed_rotation(system, motion)
+    if plot and sol.forward is not None:
+        from asymdyn.report.carrier_plot import plot_carrier
+
+        plot_carrier(sol.forward.dataset, plot, title="forward run of the programme found")
+        err.print(f"wrote {plot}")
+    doc = sol.document()
+    if as_json:
+        _emit_json(doc)
+        return
+    note = {"exact": "6 flywheels: the unique solution", "least-squares": "fewer than 6 flywheels: no exact "
+            "solution in general; least-squares programme", "least-effort": "more than 6 flywheels: least control effort"}
+    out.print(f"{note[sol.kind]}; max residual {doc['max_residual']:.3g} (relative {doc['max_relative_residual']:.3g}); "
+              f"forward check: position error {doc['forward_error_position_m']:.3g} m, "
+              f"angle error {doc['forward_error_angles_rad']:.3g} rad")
+    if doc["singular_times"]:
+        out.print(f"I is singular at t = {doc['singular_times'][:5]} s")
+    if doc["stopped_because"]:
+        out.print(f"note: {doc['stopped_because']}")
+
+
 def _safety_table(a) -> Table:
     table = Table(title=f"Running safety (EN 14363 unloading limit dQ/Q0 <= {a.limit:g})")
     for col in ("wheel", "Q0 (kN)", "Qmin (kN)", "Qmax (kN)", "dQ/Q0", "t worst (s)", "s worst (m)", "contact"):

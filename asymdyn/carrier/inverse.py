@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
-from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from asymdyn.carrier.equations import assemble_carrier, generalized_form, static_equilibrium
@@ -165,38 +164,78 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
             x = np.linalg.lstsq(I, b, rcond=None)[0]  # least squares (m < 6) or minimum norm (m > 6)
         return x, np.linalg.norm(I @ x - b), np.linalg.norm(P)
 
-    def rhs(t, y):
-        return np.concatenate([y[m:], acc(t, y[:m], y[m:])[0]])
-
     t_eval = np.arange(int(round(motion.duration / motion.dt)) + 1) * motion.dt
     if any(singular(name, q(t)[3:]) for t in t_eval[:: max(1, len(t_eval) // 200)]):
         raise InputError("motion", f"the prescribed angles reach the singularity of the {name} sequence")
-    # the programme's own dynamics can be strongly unstable (rotating imbalances): integrate
-    # while the solution stays bounded and report where it stops
-    limit = 50.0 * max(np.abs(rate0).max(), 2 * np.pi * max(np.max(motion.frequency), 1.0), 10.0)
+    # The programme's own dynamics are typically violently unstable (rotating imbalances:
+    # eigenvalues of thousands per second), so it is not integrated forward from t = 0 but
+    # solved over the whole horizon at once by collocation: phi at every sample, central
+    # differences for phi' and phi'', the equation at every interior sample, phi(0) fixed,
+    # phi'(0) free, and a small least-effort term |phi''|^2 that picks the bounded solution
+    # (and, with more than 6 flywheels, the least control effort).
+    from scipy.optimize import least_squares
+    from scipy.sparse import lil_matrix
 
-    def blow_up(t, y):
-        return limit - np.abs(y[m:]).max()
+    h = motion.dt
+    N = len(t_eval) - 1
+    tk = t_eval[1:-1]
+    Pscale = max(1.0, np.abs(acc(0.0, phi0, rate0)[2]))
+    effort = 1e-6 * Pscale / max(1.0, np.abs(rate0).max() / h)
 
-    blow_up.terminal = True
-    sol = solve_ivp(rhs, (0, t_eval[-1]), np.concatenate([phi0, rate0]), t_eval=t_eval, method="DOP853",
-                    rtol=rtol, atol=atol, dense_output=True, events=blow_up)
-    if sol.t.size < 2:
-        raise InputError("motion", f"no flywheel programme: it diverges at once ({sol.message})")
-    valid_until = float(sol.t[-1])
-    stop_reason = "" if sol.status == 0 and valid_until >= t_eval[-1] - 1e-12 else (
-        "the flywheel rates leave every bound (unstable programme dynamics)" if sol.status == 1
-        else f"the integration stopped: {sol.message}")
-    phi, phid = sol.y[:m].T, sol.y[m:].T
-    out = [acc(t, a, b) for t, a, b in zip(sol.t, phi, phid)]
-    phidd = np.array([o[0] for o in out])
-    res = np.array([o[1] for o in out])
-    Pn = np.array([o[2] for o in out])
+    def unpack(x):
+        return np.vstack([phi0, x.reshape(N, m)])
+
+    def residuals(x):
+        ph = unpack(x)
+        d1 = (ph[2:] - ph[:-2]) / (2 * h)
+        d2 = (ph[2:] - 2 * ph[1:-1] + ph[:-2]) / h**2
+        out = np.empty((N - 1, 6 + m))
+        for k in range(N - 1):
+            gf = generalized_form(asm, q(tk[k]), qd(tk[k]), ph[k + 1], d1[k])
+            eq = gf["equations"]
+            P = eq.F1 - gf["I1"] @ qdd(tk[k]) - gf["J1"] @ qd(tk[k])
+            out[k, :6] = (eq.I @ d2[k] + eq.J @ d1[k] - P) / Pscale
+            out[k, 6:] = effort * d2[k] / Pscale
+        start = (ph[1] - phi0) / h - rate0  # a weak hint only: phi'(0) stays free
+        return np.concatenate([out.ravel(), 1e-9 * start])
+
+    sparsity = lil_matrix(((N - 1) * (6 + m) + m, N * m), dtype=int)
+    for k in range(N - 1):
+        rows = slice(k * (6 + m), (k + 1) * (6 + m))
+        for node in (k, k + 1, k + 2):  # phi[k], phi[k+1], phi[k+2]; phi[0] is fixed
+            if node >= 1:
+                sparsity[rows, (node - 1) * m:node * m] = 1
+    sparsity[(N - 1) * (6 + m):, :m] = 1
+    guess = (phi0 + np.outer(t_eval[1:], rate0)).ravel()
+    fit = least_squares(residuals, guess, jac_sparsity=sparsity, method="trf", x_scale="jac",
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=60)
+    ph = unpack(fit.x)
+    phid_nodes = np.gradient(ph, h, axis=0, edge_order=2)
+    spline = CubicSpline(t_eval, ph, axis=0)
+    valid_until = float(t_eval[-1])
+    stop_reason = "" if fit.success else f"the collocation did not converge: {fit.message}"
+
+    class _Sol:  # the programme as a smooth function of time, for the forward check
+        @staticmethod
+        def sol(t):
+            return np.concatenate([spline(t), spline(t, 1)])
+
+    sol = type("S", (), {"t": t_eval, "y": np.vstack([ph.T, phid_nodes.T]), "sol": _Sol.sol})
+    phi, phid = ph, spline(t_eval, 1)
+    phidd = spline(t_eval, 2)
+    res, Pn = np.zeros(len(t_eval)), np.zeros(len(t_eval))
+    for k, t in enumerate(t_eval):
+        gf = generalized_form(asm, q(t), qd(t), phi[k], phid[k])
+        eq = gf["equations"]
+        P = eq.F1 - gf["I1"] @ qdd(t) - gf["J1"] @ qd(t)
+        res[k], Pn[k] = np.linalg.norm(eq.I @ phidd[k] + eq.J @ phid[k] - P), np.linalg.norm(P)
+        if m == 6 and np.linalg.cond(eq.I) > 1e10:
+            singular_at.append(t)
     singular_times = np.unique(np.round(np.array(singular_at), 6)) if singular_at else np.zeros(0)
     fwd, ep, ea = None, float("nan"), float("nan")
     if verify:
-        shared = _Solved(sol, acc, m)
-        progs = [(lambda t, s=s: shared(t, s)) for s in range(m)]
+        progs = [(lambda t, s=s: (float(spline(t)[s]), float(spline(t, 1)[s]), float(spline(t, 2)[s])))
+                 for s in range(m)]
         A0, _ = kinematic_matrices(name, q(0.0), qd(0.0))
         fwd = simulate_carrier(system, max(valid_until, motion.dt), motion.dt, programmes=progs, q0=q(0.0),
                                V0=A0 @ qd(0.0), rtol=rtol, atol=atol)
@@ -205,17 +244,3 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
         ea = float(np.abs(fwd.dataset.angles.values - Qp[:, 3:]).max())
     return InverseSolution(sol.t, phi, phid, phidd, res, Pn, kind, singular_times, ep, ea, fwd, valid_until,
                            stop_reason)
-
-
-class _Solved:
-    """phi, phi', phi'' of the solved programme at t, computed once per t for all flywheels."""
-
-    def __init__(self, sol, acc, m):
-        self.sol, self.acc, self.m, self.t, self.value = sol, acc, m, None, None
-
-    def __call__(self, t, s):
-        if t != self.t:
-            y = self.sol.sol(t)
-            self.t, self.value = t, (y[:self.m], y[self.m:], self.acc(t, y[:self.m], y[self.m:])[0])
-        phi, phid, phidd = self.value
-        return phi[s], phid[s], phidd[s]
