@@ -113,7 +113,6 @@ class CarrierMotion:
 
 def _accelerations(asm, prog, t, y):
     """dV/dt and the free flywheels' phi'' at one state; also the equations and programme."""
-    m = asm.m
     pos, quat, V = y[:3], y[3:7], y[7:13]
     C1 = quat_to_matrix(quat)
     p = prog(t)

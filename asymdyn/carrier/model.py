@@ -17,6 +17,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 
 from asymdyn import units
 from asymdyn.errors import InputError
+from asymdyn.validation import input_error
 from asymdyn.rigid.inertia import check_inertia
 from asymdyn.vehicle.model import Length, Mass, _quantity
 
@@ -215,23 +216,7 @@ def carrier_from_dict(data: dict, base: str | Path = ".") -> CarrierSystem:
     try:
         return CarrierSystem.model_validate(data)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = []
-        for x in e["loc"]:
-            if isinstance(x, int) and loc:
-                loc[-1] = f"{loc[-1]}[{x}]"
-            elif x not in ("constant", "accelerating", "harmonic", "table", "free"):
-                loc.append(str(x))
-        msg = e["msg"].removeprefix("Value error, ")
-        if e["type"] == "extra_forbidden":
-            msg = "unknown key (not part of the carrier file format)"
-        elif e["type"] == "missing":
-            msg = "is required"
-        elif e["type"] == "literal_error":
-            msg = f"{msg}, got {e.get('input')!r}"
-        elif e["type"] == "union_tag_invalid":
-            msg = f"spin kind must be constant, accelerating, harmonic, table or free, got {e.get('input', {}).get('kind')!r}"
-        raise InputError(".".join(loc), msg) from None
+        raise input_error(exc, "the carrier file format", ("constant", "accelerating", "harmonic", "table", "free")) from None
 
 
 def load_carrier(path: str | Path) -> CarrierSystem:

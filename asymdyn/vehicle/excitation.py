@@ -22,6 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from asymdyn import units
 from asymdyn.errors import InputError
+from asymdyn.validation import input_error
 from asymdyn.vehicle.model import Length, _quantity
 
 Speed = _quantity(units.SPEED, ">0")
@@ -500,16 +501,7 @@ def scenario_from_dict(data: dict, base: str | Path = ".") -> Scenario:
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = [str(x) for x in e["loc"] if not (isinstance(x, str) and x in SHAPES)]
-        msg = e["msg"].removeprefix("Value error, ")
-        if e["type"] == "extra_forbidden":
-            msg = "unknown key (not part of the scenario file format)"
-        elif e["type"] == "missing":
-            msg = "is required"
-        elif "input" in e and e["type"] not in ("value_error",):
-            msg = f"{msg}, got {e['input']!r}"
-        raise InputError(".".join(loc), msg) from None
+        raise input_error(exc, "the scenario file format", SHAPES) from None
 
 
 def load_scenario(path: str | Path) -> Scenario:
