@@ -89,19 +89,19 @@ def assemble_carrier(system: CarrierSystem) -> Assembled:
 
 
 def flywheel_frames(asm: Assembled, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Orientation C_s = C3(psi_s) C2(theta_s) C1(phi_s) in E1 and L_s = T [C_s], (m, 3, 3), (m, 6, 6)."""
+    """C_s = C3(psi_s) C2(theta_s) C1(phi_s) in E1 and L_s = T [C_s]: (..., m, 3, 3), (..., m, 6, 6)."""
     Cs = asm.fw_axis @ elementary(1, np.asarray(phi, dtype=float))
     return Cs, screw_transform(asm.fw_origin, Cs)
 
 
 @dataclass(frozen=True)
 class Equations:
-    """The seed-001 matrices at one state (components in E1)."""
+    """The seed-001 matrices at one state, or at a stack of states (leading axes)."""
 
     K1: np.ndarray
     M1: np.ndarray
-    I: np.ndarray  # (6, m)
-    J: np.ndarray  # (6, m)
+    I: np.ndarray  # (..., 6, m)
+    J: np.ndarray  # (..., 6, m)
     F1: np.ndarray
     V: np.ndarray
     K1_star: np.ndarray
@@ -109,69 +109,82 @@ class Equations:
 
     def acceleration(self, phidd: np.ndarray, phid: np.ndarray) -> np.ndarray:
         """dV/dt from eq. 8 for given flywheel accelerations and rates."""
-        rhs = self.F1 - self.M1 @ self.V - self.I @ phidd - self.J @ phid
-        return np.linalg.solve(self.K1, rhs)
+        rhs = self.F1 - _mv(self.M1, self.V) - _mv(self.I, phidd) - _mv(self.J, phid)
+        return np.linalg.solve(self.K1, rhs[..., None])[..., 0]
 
     def document(self, phidd, phid) -> dict:
         return {"K1": self.K1.tolist(), "M1": self.M1.tolist(), "I": self.I.tolist(), "J": self.J.tolist(),
                 "F1": self.F1.tolist(), "V": self.V.tolist(), "acceleration": self.acceleration(phidd, phid).tolist()}
 
 
+def _mv(A, x):
+    """Matrix times vector over stacks."""
+    return (A @ np.asarray(x)[..., None])[..., 0]
+
+
 def external_screw(asm: Assembled, position, C1, V, phi, Cs=None) -> np.ndarray:
-    """F1: weights, buoyancy and mount forces as one screw about O1 in E1."""
-    g1 = C1.T @ asm.gravity
+    """F1: weights, buoyancy and mount forces as one screw about O1 in E1 (stacks over states)."""
+    C1 = np.asarray(C1, dtype=float)
+    V = np.asarray(V, dtype=float)
+    g1 = np.swapaxes(C1, -1, -2) @ asm.gravity  # (..., 3)
     if Cs is None:
         Cs, _ = flywheel_frames(asm, phi)
+    fw_cogs = asm.fw_origin + (Cs @ asm.fw_cog[..., None])[..., 0]  # (..., m, 3)
+    fixed = np.broadcast_to(asm.fixed_cogs, fw_cogs.shape[:-2] + asm.fixed_cogs.shape)
+    cogs = np.concatenate([fixed, fw_cogs], axis=-2)
     masses = np.concatenate([asm.fixed_masses, asm.fw_mass])
-    cogs = np.vstack([asm.fixed_cogs, asm.fw_origin + np.einsum("sij,sj->si", Cs, asm.fw_cog)])
+    weight = g1[..., None, :] * masses[:, None]
     f = masses.sum() * g1
-    n = np.cross(cogs, g1[None, :] * masses[:, None]).sum(axis=0)
+    n = np.cross(cogs, weight).sum(axis=-2)
     if asm.buoyancy:
         fb = -asm.buoyancy * g1
         f, n = f + fb, n + np.cross(asm.buoyancy_center, fb)
     if len(asm.mounts_at):
         a = asm.mounts_at
-        moved = np.asarray(position) + a @ C1.T - a  # displacement of each mount point in E0
-        vel = (V[:3] + np.cross(V[3:], a)) @ C1.T  # its velocity in E0
+        moved = np.asarray(position, dtype=float)[..., None, :] + a @ np.swapaxes(C1, -1, -2) - a  # (..., j, 3), E0
+        vel = (V[..., None, :3] + np.cross(V[..., None, 3:], a)) @ np.swapaxes(C1, -1, -2)
         f0 = -asm.mounts_k * moved - asm.mounts_c * vel
         f1 = f0 @ C1  # components in E1
-        f, n = f + f1.sum(axis=0), n + np.cross(a, f1).sum(axis=0)
-    return np.concatenate([f, n])
+        f, n = f + f1.sum(axis=-2), n + np.cross(a, f1).sum(axis=-2)
+    return np.concatenate([f, n], axis=-1)
 
 
 def screw_equations(asm: Assembled, position, C1, V, phi, phid) -> Equations:
-    """K1, M1, I, J, F1 (seed eqs. 2-9) at one state."""
+    """K1, M1, I, J, F1 (seed eqs. 2-9) at one state, or at a stack of states at once."""
     V = np.asarray(V, dtype=float)
     phid = np.asarray(phid, dtype=float)
     Cs, Ls = flywheel_frames(asm, phi)
+    LsT = np.swapaxes(Ls, -1, -2)
     Th = asm.fw_theta
-    K1 = asm.Theta_fixed + asm.Lambda + np.einsum("sij,sjk,slk->il", Ls, Th, Ls)
+    K1 = asm.Theta_fixed + asm.Lambda + (Ls @ Th @ LsT).sum(axis=-3)
     comm = E1_BLOCK @ Th - Th @ E1_BLOCK
-    K1s = np.einsum("sij,sjk,slk,s->il", Ls, comm, Ls, phid)
+    K1s = (Ls @ comm @ LsT * phid[..., None, None]).sum(axis=-3)
     Phi = force_cross(V)
     M1 = Phi @ K1 + K1s
     ThF = Th @ F_SPIN  # (m, 6)
-    I = np.einsum("sij,sj->is", Ls, ThF)
-    J = np.einsum("ij,sjk,sk->is", Phi, Ls, ThF) + np.einsum("sij,jk,sk,s->is", Ls, E1_BLOCK, ThF, phid)
+    LThF = (Ls @ ThF[..., None])[..., 0]  # (..., m, 6): I_s as rows
+    I = np.swapaxes(LThF, -1, -2)
+    dI = (Ls @ (E1_BLOCK @ ThF[..., None]))[..., 0] * phid[..., None]  # L_s [<e1>] Theta_s f_s phi_s'
+    J = Phi @ I + np.swapaxes(dI, -1, -2)
     F1 = external_screw(asm, position, C1, V, phi, Cs)
-    Z1 = K1 @ V + I @ phid
+    Z1 = _mv(K1, V) + _mv(I, phid)
     return Equations(K1, M1, I, J, F1, V, K1s, Z1)
 
 
 def generalized_form(asm: Assembled, q1, q1d, phi, phid) -> dict:
-    """Eq. 11 in q1 = (O1 in E0, three angles): I1, J1 with I1 q1'' + J1 q1' + I phi'' + J phi' = F1."""
+    """Eq. 11 in q1 = (O1 in E0, three angles): I1, J1 with I1 q1'' + J1 q1' + I phi'' + J phi' = F1
+    (one state, or a stack)."""
     name = asm.system.angles
     q1, q1d = np.asarray(q1, dtype=float), np.asarray(q1d, dtype=float)
     A, D = kinematic_matrices(name, q1, q1d)
-    C1 = orientation(name, q1[3:])
-    eq = screw_equations(asm, q1[:3], C1, A @ q1d, phi, phid)
+    C1 = orientation(name, q1[..., 3:])
+    eq = screw_equations(asm, q1[..., :3], C1, _mv(A, q1d), phi, phid)
     return {"I1": eq.K1 @ A, "J1": eq.K1 @ D + eq.M1 @ A, "A": A, "D": D, "equations": eq}
 
 
 def momentum_in_inertial(asm: Assembled, position, C1, Z1) -> np.ndarray:
     """The total momentum screw about the inertial origin in E0: Z0 = L1 Z1."""
-    return screw_transform(position, C1) @ Z1
-
+    return _mv(screw_transform(position, C1), Z1)
 
 
 def static_equilibrium(asm: Assembled, phi=None) -> np.ndarray:

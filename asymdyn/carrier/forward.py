@@ -14,7 +14,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
-from asymdyn.carrier.equations import E1_BLOCK, F_SPIN, Assembled, assemble_carrier, flywheel_frames, screw_equations
+from asymdyn.carrier.equations import E1_BLOCK, F_SPIN, Assembled, _mv, assemble_carrier, flywheel_frames, screw_equations
 from asymdyn.carrier.model import CarrierSystem, Free
 from asymdyn.errors import InputError
 from asymdyn.rigid.rotation import angles_from_matrix, orientation
@@ -22,13 +22,14 @@ from asymdyn.rigid.spatial import force_cross
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a quaternion (x, y, z, w), normalised."""
-    x, y, z, w = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    """Rotation matrix of a quaternion (x, y, z, w), normalised (stacks over leading axes)."""
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+    ], -2)
 
 
 def quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -54,12 +55,14 @@ class Programme:
 
     @staticmethod
     def _programme(spin, phi0):
+        """(phi, phi', phi'') of one flywheel as functions of t (scalars or arrays)."""
         k = spin.kind
+        one = np.ones_like
         if k == "constant":
-            return lambda t: (phi0 + spin.rate * t, spin.rate, 0.0)
+            return lambda t: (phi0 + spin.rate * t, spin.rate * one(t), 0.0 * one(t))
         if k == "accelerating":
             return lambda t: (phi0 + spin.rate * t + 0.5 * spin.acceleration * t * t,
-                              spin.rate + spin.acceleration * t, spin.acceleration)
+                              spin.rate + spin.acceleration * t, spin.acceleration * one(t))
         if k == "harmonic":
             w = 2 * np.pi * spin.frequency
             a, p = spin.amplitude, spin.phase
@@ -69,14 +72,16 @@ class Programme:
             data = _read_table(spin)
             cs = CubicSpline(data[:, 0], data[:, 1])
             d1, d2 = cs.derivative(1), cs.derivative(2)
-            return lambda t: (phi0 + float(cs(t)), float(d1(t)), float(d2(t)))
+            return lambda t: (phi0 + cs(t), d1(t), d2(t))
         return None  # free
 
-    def __call__(self, t: float):
-        out = np.zeros((3, len(self.funcs)))
+    def __call__(self, t):
+        """(3, m) at a time, or (3, N, m) at N times: phi, phi', phi'' (0 for free flywheels)."""
+        t = np.asarray(t, dtype=float)
+        out = np.zeros((3,) + t.shape + (len(self.funcs),))
         for s, f in enumerate(self.funcs):
             if f is not None:
-                out[:, s] = f(t)
+                out[..., s] = np.asarray(f(t), dtype=float)
         return out
 
 
@@ -112,43 +117,43 @@ class CarrierMotion:
 
 
 def _accelerations(asm, prog, t, y):
-    """dV/dt and the free flywheels' phi'' at one state; also the equations and programme."""
-    pos, quat, V = y[:3], y[3:7], y[7:13]
+    """dV/dt and the free flywheels' phi'' at a state y (ny,) or at states y (N, ny) at times t."""
+    pos, quat, V = y[..., :3], y[..., 3:7], y[..., 7:13]
     C1 = quat_to_matrix(quat)
-    p = prog(t)
+    phi, phid, phidd = prog(t)
     nf = int(prog.free.sum())
-    phi, phid, phidd = p[0].copy(), p[1].copy(), p[2].copy()
     if nf:
-        phi[prog.free] = y[13:13 + nf]
-        phid[prog.free] = y[13 + nf:13 + 2 * nf]
+        phi[..., prog.free] = y[..., 13:13 + nf]
+        phid[..., prog.free] = y[..., 13 + nf:13 + 2 * nf]
     eq = screw_equations(asm, pos, C1, V, phi, phid)
-    rhs = eq.F1 - eq.M1 @ V - eq.J @ phid
+    rhs = eq.F1 - _mv(eq.M1, V) - _mv(eq.J, phid)
     if not nf:
-        return C1, eq, phi, phid, phidd, np.linalg.solve(eq.K1, rhs - eq.I @ phidd)
+        return C1, eq, phi, phid, phidd, np.linalg.solve(eq.K1, (rhs - _mv(eq.I, phidd))[..., None])[..., 0]
     prog_idx, free_idx = np.nonzero(~prog.free)[0], np.nonzero(prog.free)[0]
-    rhs = rhs - eq.I[:, prog_idx] @ phidd[prog_idx]
+    rhs = rhs - _mv(eq.I[..., prog_idx], phidd[..., prog_idx])
     Cs, Ls = flywheel_frames(asm, phi)
     # spin equation of a free flywheel: f^T Theta_s (L_s^T V' + f phi'') =
     #   tau + f^T P_s + f^T Theta_s [<e1>] L_s^T V phi' - f^T Phi(V_s) Theta_s V_s
-    A = np.zeros((6 + nf, 6 + nf))
-    b = np.zeros(6 + nf)
-    A[:6, :6] = eq.K1
-    A[:6, 6:] = eq.I[:, free_idx]
-    b[:6] = rhs
-    g0 = asm.gravity
+    shape = y.shape[:-1]
+    A = np.zeros(shape + (6 + nf, 6 + nf))
+    b = np.zeros(shape + (6 + nf,))
+    A[..., :6, :6] = eq.K1
+    A[..., :6, 6:] = eq.I[..., free_idx]
+    b[..., :6] = rhs
     for j, s in enumerate(free_idx):
         Th = asm.fw_theta[s]
-        Vs = Ls[s].T @ V + F_SPIN * phid[s]
-        gs = (C1 @ Cs[s]).T @ g0
-        torque = asm.system.flywheels[s].spin.torque
-        weight = F_SPIN[3:] @ np.cross(asm.fw_cog[s], asm.fw_mass[s] * gs)
-        A[6 + j, :6] = eq.I[:, s]
-        A[6 + j, 6 + j] = F_SPIN @ Th @ F_SPIN
-        b[6 + j] = (torque + weight + F_SPIN @ Th @ E1_BLOCK @ Ls[s].T @ V * phid[s]
-                    - F_SPIN @ force_cross(Vs) @ Th @ Vs)
-    sol = np.linalg.solve(A, b)
-    phidd[free_idx] = sol[6:]
-    return C1, eq, phi, phid, phidd, sol[:6]
+        LsT = np.swapaxes(Ls[..., s, :, :], -1, -2)
+        Vs = _mv(LsT, V) + F_SPIN * phid[..., s, None]
+        gs = np.swapaxes(C1 @ Cs[..., s, :, :], -1, -2) @ asm.gravity
+        weight = np.cross(asm.fw_cog[s], asm.fw_mass[s] * gs)[..., 0]  # e1 . (c x m g)
+        gyro = (F_SPIN @ Th @ E1_BLOCK) @ LsT  # f^T Theta_s [<e1>] L_s^T
+        A[..., 6 + j, :6] = eq.I[..., s]
+        A[..., 6 + j, 6 + j] = F_SPIN @ Th @ F_SPIN
+        momentum_rate = (force_cross(Vs) @ (Th @ Vs[..., None]))[..., 3, 0]  # f^T Phi(V_s) Theta_s V_s
+        b[..., 6 + j] = asm.system.flywheels[s].spin.torque + weight + (gyro * V).sum(-1) * phid[..., s] - momentum_rate
+    sol = np.linalg.solve(A, b[..., None])[..., 0]
+    phidd[..., free_idx] = sol[..., 6:]
+    return C1, eq, phi, phid, phidd, sol[..., :6]
 
 
 def simulate_carrier(system: CarrierSystem, duration: float, dt: float = 1e-3, programmes=None,
@@ -200,29 +205,25 @@ def _dataset(asm, prog, system, t, Y, nf):
     from asymdyn.carrier.equations import momentum_in_inertial
 
     N, m = len(t), asm.m
-    angles = np.zeros((N, 3))
-    phi, phid, phidd = (np.zeros((N, m)) for _ in range(3))
-    Vd = np.zeros((N, 6))
-    fw_screw = np.zeros((N, 6))
-    Z0 = np.zeros((N, 6))
+    # all samples at once: the equations stack over states
+    C1, eq, phi, phid, phidd, Vd = _accelerations(asm, prog, t, Y)
+    angles = angles_from_matrix(system.angles, C1)
+    V = Y[:, 7:13]
+    _, Ls = flywheel_frames(asm, phi)
+    K_fw = (Ls @ asm.fw_theta @ np.swapaxes(Ls, -1, -2)).sum(axis=-3)
+    M_fw = force_cross(V) @ K_fw + eq.K1_star
+    fw_screw = -(_mv(K_fw, Vd) + _mv(M_fw, V) + _mv(eq.I, phidd) + _mv(eq.J, phid))
+    Z0 = momentum_in_inertial(asm, Y[:, :3], C1, eq.Z1)
+    spin_inertia = np.einsum("i,sij,j->s", F_SPIN, asm.fw_theta, F_SPIN)
+    energy = 0.5 * np.einsum("ni,nij,nj->n", V, eq.K1, V) + np.einsum("ni,nis,ns->n", V, eq.I, phid) \
+        + 0.5 * (phid**2 * spin_inertia).sum(axis=-1)
     mounts = np.zeros((N, len(asm.mounts_at), 3))
-    energy = np.zeros(N)
-    for k in range(N):  # outputs at the samples (the integration itself is solve_ivp's)
-        C1, eq, phi[k], phid[k], phidd[k], Vd[k] = _accelerations(asm, prog, t[k], Y[k])
-        angles[k] = angles_from_matrix(system.angles, C1)
-        V = Y[k, 7:13]
-        _, Ls = flywheel_frames(asm, phi[k])
-        K_fw = np.einsum("sij,sjk,slk->il", Ls, asm.fw_theta, Ls)
-        M_fw = force_cross(V) @ K_fw + eq.K1_star
-        fw_screw[k] = -(K_fw @ Vd[k] + M_fw @ V + eq.I @ phidd[k] + eq.J @ phid[k])
-        Z0[k] = momentum_in_inertial(asm, Y[k, :3], C1, eq.Z1)
-        energy[k] = 0.5 * V @ eq.K1 @ V + V @ eq.I @ phid[k] + 0.5 * np.sum(
-            phid[k] ** 2 * np.einsum("i,sij,j->s", F_SPIN, asm.fw_theta, F_SPIN))
-        if len(asm.mounts_at):
-            a = asm.mounts_at
-            moved = Y[k, :3] + a @ C1.T - a
-            vel = (V[:3] + np.cross(V[3:], a)) @ C1.T
-            mounts[k] = -asm.mounts_k * moved - asm.mounts_c * vel
+    if len(asm.mounts_at):
+        a = asm.mounts_at
+        CT = np.swapaxes(C1, -1, -2)
+        moved = Y[:, None, :3] + a @ CT - a
+        vel = (V[:, None, :3] + np.cross(V[:, None, 3:], a)) @ CT
+        mounts = -asm.mounts_k * moved - asm.mounts_c * vel
     angles = np.unwrap(angles, axis=0)
     seq = {"ship": ["psi", "theta", "phi"], "aircraft": ["psi", "theta", "phi"], "euler": ["psi1", "phi", "psi2"]}
     return xr.Dataset(

@@ -24,7 +24,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 from scipy.interpolate import CubicSpline
 
-from asymdyn.carrier.equations import assemble_carrier, generalized_form, static_equilibrium
+from asymdyn.carrier.equations import _mv, assemble_carrier, generalized_form, static_equilibrium
 from asymdyn.carrier.forward import Programme, simulate_carrier
 from asymdyn.carrier.model import CarrierSystem
 from asymdyn.errors import InputError
@@ -72,8 +72,9 @@ class Motion(BaseModel):
             o, a, f, p = (np.array(x, dtype=float) for x in (self.offset, self.amplitude, self.frequency, self.phase))
             o = o + base
             w = 2 * np.pi * f
-            return (lambda t: o + a * np.sin(w * t + p), lambda t: a * w * np.cos(w * t + p),
-                    lambda t: -a * w * w * np.sin(w * t + p))
+            T = lambda t: np.asarray(t, dtype=float)[..., None]  # noqa: E731  (scalar or array of times)
+            return (lambda t: o + a * np.sin(w * T(t) + p), lambda t: a * w * np.cos(w * T(t) + p),
+                    lambda t: -a * w * w * np.sin(w * T(t) + p))
         path = Path(self.base) / self.path
         try:
             with open(path, encoding="utf-8") as fh:
@@ -189,13 +190,10 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
         ph = unpack(x)
         d1 = (ph[2:] - ph[:-2]) / (2 * h)
         d2 = (ph[2:] - 2 * ph[1:-1] + ph[:-2]) / h**2
-        out = np.empty((N - 1, 6 + m))
-        for k in range(N - 1):
-            gf = generalized_form(asm, q(tk[k]), qd(tk[k]), ph[k + 1], d1[k])
-            eq = gf["equations"]
-            P = eq.F1 - gf["I1"] @ qdd(tk[k]) - gf["J1"] @ qd(tk[k])
-            out[k, :6] = (eq.I @ d2[k] + eq.J @ d1[k] - P) / Pscale
-            out[k, 6:] = effort * d2[k] / Pscale
+        gf = generalized_form(asm, q(tk), qd(tk), ph[1:-1], d1)  # all interior samples at once
+        eq = gf["equations"]
+        P = eq.F1 - _mv(gf["I1"], qdd(tk)) - _mv(gf["J1"], qd(tk))
+        out = np.concatenate([(_mv(eq.I, d2) + _mv(eq.J, d1) - P) / Pscale, effort * d2 / Pscale], axis=1)
         start = (ph[1] - phi0) / h - rate0  # a weak hint only: phi'(0) stays free
         return np.concatenate([out.ravel(), 1e-9 * start])
 
@@ -208,7 +206,7 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
     sparsity[(N - 1) * (6 + m):, :m] = 1
     guess = (phi0 + np.outer(t_eval[1:], rate0)).ravel()
     fit = least_squares(residuals, guess, jac_sparsity=sparsity, method="trf", x_scale="jac",
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=60)
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=100)
     ph = unpack(fit.x)
     phid_nodes = np.gradient(ph, h, axis=0, edge_order=2)
     spline = CubicSpline(t_eval, ph, axis=0)
@@ -223,19 +221,17 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
     sol = type("S", (), {"t": t_eval, "y": np.vstack([ph.T, phid_nodes.T]), "sol": _Sol.sol})
     phi, phid = ph, spline(t_eval, 1)
     phidd = spline(t_eval, 2)
-    res, Pn = np.zeros(len(t_eval)), np.zeros(len(t_eval))
-    for k, t in enumerate(t_eval):
-        gf = generalized_form(asm, q(t), qd(t), phi[k], phid[k])
-        eq = gf["equations"]
-        P = eq.F1 - gf["I1"] @ qdd(t) - gf["J1"] @ qd(t)
-        res[k], Pn[k] = np.linalg.norm(eq.I @ phidd[k] + eq.J @ phid[k] - P), np.linalg.norm(P)
-        if m == 6 and np.linalg.cond(eq.I) > 1e10:
-            singular_at.append(t)
+    gf = generalized_form(asm, q(t_eval), qd(t_eval), phi, phid)
+    eq = gf["equations"]
+    P = eq.F1 - _mv(gf["I1"], qdd(t_eval)) - _mv(gf["J1"], qd(t_eval))
+    res = np.linalg.norm(_mv(eq.I, phidd) + _mv(eq.J, phid) - P, axis=1)
+    Pn = np.linalg.norm(P, axis=1)
+    if m == 6:
+        singular_at.extend(t_eval[np.linalg.cond(eq.I) > 1e10].tolist())
     singular_times = np.unique(np.round(np.array(singular_at), 6)) if singular_at else np.zeros(0)
     fwd, ep, ea = None, float("nan"), float("nan")
     if verify:
-        progs = [(lambda t, s=s: (float(spline(t)[s]), float(spline(t, 1)[s]), float(spline(t, 2)[s])))
-                 for s in range(m)]
+        progs = [(lambda t, s=s: (spline(t)[..., s], spline(t, 1)[..., s], spline(t, 2)[..., s])) for s in range(m)]
         A0, _ = kinematic_matrices(name, q(0.0), qd(0.0))
         fwd = simulate_carrier(system, max(valid_until, motion.dt), motion.dt, programmes=progs, q0=q(0.0),
                                V0=A0 @ qd(0.0), rtol=rtol, atol=atol)

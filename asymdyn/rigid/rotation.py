@@ -24,9 +24,10 @@ def elementary(axis: int, angle) -> np.ndarray:
     >>> np.round(elementary(3, np.pi / 2) @ [1.0, 0.0, 0.0], 12)
     array([0., 1., 0.])
     """
-    a = np.asarray(angle, dtype=float)
+    a = np.asarray(angle)
+    a = a.astype(np.result_type(a, float))  # float, or complex for complex-step derivatives
     c, s = np.cos(a), np.sin(a)
-    R = np.zeros(a.shape + (3, 3))
+    R = np.zeros(a.shape + (3, 3), dtype=a.dtype)
     i, j = {1: (1, 2), 2: (2, 0), 3: (0, 1)}[axis]
     k = axis - 1
     R[..., k, k] = 1.0
@@ -47,18 +48,18 @@ def sequence(name: str) -> tuple[int, int, int]:
 def orientation(name: str, angles) -> np.ndarray:
     """C of the angle sequence `name` (the body basis in the reference basis)."""
     a, b, c = sequence(name)
-    q = np.asarray(angles, dtype=float)
+    q = np.asarray(angles)
     return elementary(a, q[..., 0]) @ elementary(b, q[..., 1]) @ elementary(c, q[..., 2])
 
 
 def angular_velocity_matrix(name: str, angles) -> np.ndarray:
     """G with omega (body frame) = G angles'."""
     a, b, c = sequence(name)
-    q = np.asarray(angles, dtype=float)
+    q = np.asarray(angles)
     Cb, Cc = elementary(b, q[..., 1]), elementary(c, q[..., 2])
     e = np.eye(3)
     cols = [np.swapaxes(Cb @ Cc, -1, -2) @ e[a - 1], np.swapaxes(Cc, -1, -2) @ e[b - 1],
-            np.broadcast_to(e[c - 1], q.shape[:-1] + (3,))]
+            np.broadcast_to(e[c - 1], q.shape[:-1] + (3,)).astype(Cc.dtype)]
     return np.stack(cols, axis=-1)
 
 
@@ -81,40 +82,18 @@ def kinematic_matrices(name: str, q, qd) -> tuple[np.ndarray, np.ndarray]:
     """A and D with V = A q' and V' = A q'' + D q' for q = (O1 in E0, three angles).
 
     ``A = diag(C^T, G)``; ``D = dA/dt`` (derivative of the body-frame components),
-    evaluated by forward-mode differentiation along q' (complex step).
+    by forward-mode differentiation along q' (complex step). Stacks over leading axes.
     """
     q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
 
-    def A_of(qq):
-        C = _orientation_c(name, qq[3:])
-        G = _angular_velocity_c(name, qq[3:])
-        A = np.zeros((6, 6), dtype=qq.dtype)
-        A[:3, :3] = C.T
-        A[3:, 3:] = G
+    def A_of(ang):
+        C = orientation(name, ang)
+        A = np.zeros(ang.shape[:-1] + (6, 6), dtype=ang.dtype)
+        A[..., :3, :3] = np.swapaxes(C, -1, -2)
+        A[..., 3:, 3:] = angular_velocity_matrix(name, ang)
         return A
 
     h = 1e-30
-    A = A_of(q.astype(complex)).real
-    D = A_of(q + 1j * h * qd).imag / h
+    A = A_of(q[..., 3:].astype(complex)).real
+    D = A_of(q[..., 3:] + 1j * h * qd[..., 3:]).imag / h
     return A, D
-
-
-def _elementary_c(axis: int, a):
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros((3, 3), dtype=np.result_type(a, float))
-    i, j = {1: (1, 2), 2: (2, 0), 3: (0, 1)}[axis]
-    R[axis - 1, axis - 1] = 1.0
-    R[i, i], R[j, j], R[i, j], R[j, i] = c, c, -s, s
-    return R
-
-
-def _orientation_c(name, q):
-    a, b, c = sequence(name)
-    return _elementary_c(a, q[0]) @ _elementary_c(b, q[1]) @ _elementary_c(c, q[2])
-
-
-def _angular_velocity_c(name, q):
-    a, b, c = sequence(name)
-    Cb, Cc = _elementary_c(b, q[1]), _elementary_c(c, q[2])
-    e = np.eye(3)
-    return np.column_stack([(Cb @ Cc).T @ e[a - 1], Cc.T @ e[b - 1], e[c - 1].astype(Cc.dtype)])
