@@ -48,6 +48,13 @@ def _scenario(spec: str):
     return _resolve(spec, "SCENARIO", scenarios.scenario_names, scenarios.builtin_scenario, load_scenario)
 
 
+def _draw(path, draw) -> None:
+    """Draw to `path` when one was asked for (`draw` takes the path) and say so on stderr."""
+    if path:
+        draw(path)
+        err.print(f"wrote {path}")
+
+
 def _emit_json(doc: dict) -> None:
     click.echo(json.dumps(doc, indent=2))
 
@@ -165,11 +172,9 @@ def modes_cmd(vehicle, as_json, plot):
     v = _vehicle(vehicle)
     system = assemble(v)
     m = modes(system)
-    if plot:
-        from asymdyn.report.modes_plot import plot_modes
+    from asymdyn.report.modes_plot import plot_modes
 
-        plot_modes(m, system, plot)
-        err.print(f"wrote {plot}")
+    _draw(plot, lambda path: plot_modes(m, system, path))
     if as_json:
         _emit_json(modes_document(m))
         return
@@ -297,12 +302,10 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     f = np.geomspace(fmin, fmax, 600)
     H = profile_frf(system, vel, 2 * np.pi * f / vel)[:, idx]
     m = modes(system)
-    if plot:
-        from asymdyn.report.frf_plot import plot_frf
+    from asymdyn.report.frf_plot import plot_frf
 
-        plot_frf(f, H, wanted, [out_all.units[i] for i in idx], m.frequencies_hz, plot,
-                 f"{v.name} at {vel * 3.6:.0f} km/h: response per metre of profile")
-        err.print(f"wrote {plot}")
+    _draw(plot, lambda path: plot_frf(f, H, wanted, [out_all.units[i] for i in idx], m.frequencies_hz, path,
+                 f"{v.name} at {vel * 3.6:.0f} km/h: response per metre of profile"))
     if as_json:
         _emit_json({"speed_m_s": vel, "frequencies_hz": f.tolist(), "outputs": wanted,
                     "natural_frequencies_hz": m.frequencies_hz.tolist(),
@@ -356,11 +359,9 @@ def asymmetry_cmd(vehicle, scenario, params, ranges, grid, limit, reference, as_
         pts = range_grid(space, p, lo, hi, grid or 41)
         scan = run_sweep(space, [p], pts[:, None], **kw)
         res = permissible_range(space, p, lo, hi, limit, points=grid or 41, reference=reference, scan=scan)
-        if plot:
-            from asymdyn.report.asymmetry_plot import plot_range
+        from asymdyn.report.asymmetry_plot import plot_range
 
-            plot_range(res, plot)
-            err.print(f"wrote {plot}")
+        _draw(plot, lambda path: plot_range(res, path))
         if as_json:
             _emit_json(res.document())
             return
@@ -371,11 +372,9 @@ def asymmetry_cmd(vehicle, scenario, params, ranges, grid, limit, reference, as_
         raise InputError("--grid", f"must be >= 2, got {n}")
     table = run_sweep(space, list(params), map_grid(ranges[0], ranges[1], n), **kw)
     res = asymmetry_map(space, params[0], ranges[0], params[1], ranges[1], n, limit, reference=reference, table=table)
-    if plot:
-        from asymdyn.report.asymmetry_plot import plot_map
+    from asymdyn.report.asymmetry_plot import plot_map
 
-        plot_map(res, plot)
-        err.print(f"wrote {plot}")
+    _draw(plot, lambda path: plot_map(res, path))
     safe = (res.worst_ratio <= limit) & ~res.contact_lost
     if as_json:
         _emit_json({"params": list(res.params), "current": list(res.current), "a": res.a.tolist(), "b": res.b.tolist(),
@@ -456,11 +455,9 @@ def carrier_simulate_cmd(carrier_file, duration, dt, as_json, out_file, plot):
     if out_file:
         run.to_netcdf(out_file)
         err.print(f"wrote {out_file}")
-    if plot:
-        from asymdyn.report.carrier_plot import plot_carrier
+    from asymdyn.report.carrier_plot import plot_carrier
 
-        plot_carrier(ds, plot)
-        err.print(f"wrote {plot}")
+    _draw(plot, lambda path: plot_carrier(ds, path))
     Z = ds.momentum_E0.values
     doc = {"duration": duration, "angles": system.angles,
            "final": {"position": ds.position.values[-1].tolist(), "angles": ds.angles.values[-1].tolist(),
@@ -491,11 +488,10 @@ def carrier_inverse_cmd(carrier_file, motion_file, as_json, plot):
     motion = load_motion(motion_file)
     with err.status("solving I phi'' + J phi' = P(t) by collocation, then checking it forward ..."):
         sol = programmed_rotation(system, motion)
-    if plot and sol.forward is not None:
+    if sol.forward is not None:
         from asymdyn.report.carrier_plot import plot_carrier
 
-        plot_carrier(sol.forward.dataset, plot, title="forward run of the programme found")
-        err.print(f"wrote {plot}")
+        _draw(plot, lambda path: plot_carrier(sol.forward.dataset, path, title="forward run of the programme found"))
     doc = sol.document()
     if as_json:
         _emit_json(doc)
@@ -561,11 +557,9 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit):
     if out_file:
         r.to_netcdf(out_file)
         err.print(f"wrote {out_file}")
-    if plot:
-        from asymdyn.report.response_plot import plot_response
+    from asymdyn.report.response_plot import plot_response
 
-        plot_response(r, plot)
-        err.print(f"wrote {plot}")
+    _draw(plot, lambda path: plot_response(r, path))
     if as_json:
         _emit_json(r.document())
         return
