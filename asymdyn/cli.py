@@ -491,7 +491,8 @@ def carrier_inverse_cmd(carrier_file, motion_file, as_json, plot):
     if sol.forward is not None:
         from asymdyn.report.carrier_plot import plot_carrier
 
-        _draw(plot, lambda path: plot_carrier(sol.forward.dataset, path, title="forward run of the programme found"))
+        _draw(plot, lambda path: plot_carrier(sol.forward.dataset, path, prescribed=sol.prescribed,
+                                              title="forward run of the programme found (prescribed dashed)"))
     doc = sol.document()
     if as_json:
         _emit_json(doc)

@@ -119,6 +119,7 @@ class InverseSolution:
     forward: object
     valid_until_s: float = float("nan")
     stop_reason: str = ""
+    prescribed: np.ndarray | None = None  # q1 at the forward run's times (N, 6)
 
     def document(self) -> dict:
         return {"kind": self.kind, "flywheels": self.phi.shape[1], "duration": float(self.t[-1]),
@@ -211,7 +212,7 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
     phid_nodes = np.gradient(ph, h, axis=0, edge_order=2)
     spline = CubicSpline(t_eval, ph, axis=0)
     valid_until = float(t_eval[-1])
-    stop_reason = "" if fit.success else f"the collocation did not converge: {fit.message}"
+    stop_reason = "" if fit.success else f"the collocation stopped before its tolerances were met ({fit.message}); see the residual"
 
     class _Sol:  # the programme as a smooth function of time, for the forward check
         @staticmethod
@@ -229,14 +230,14 @@ def programmed_rotation(system: CarrierSystem, motion: Motion, rtol: float = 1e-
     if m == 6:
         singular_at.extend(t_eval[np.linalg.cond(eq.I) > 1e10].tolist())
     singular_times = np.unique(np.round(np.array(singular_at), 6)) if singular_at else np.zeros(0)
-    fwd, ep, ea = None, float("nan"), float("nan")
+    fwd, ep, ea, Qp = None, float("nan"), float("nan"), None
     if verify:
         progs = [(lambda t, s=s: (spline(t)[..., s], spline(t, 1)[..., s], spline(t, 2)[..., s])) for s in range(m)]
         A0, _ = kinematic_matrices(name, q(0.0), qd(0.0))
         fwd = simulate_carrier(system, max(valid_until, motion.dt), motion.dt, programmes=progs, q0=q(0.0),
                                V0=A0 @ qd(0.0), rtol=rtol, atol=atol)
-        Qp = np.array([q(t) for t in fwd.dataset.time.values])
+        Qp = np.asarray(q(fwd.dataset.time.values))
         ep = float(np.abs(fwd.dataset.position.values - Qp[:, :3]).max())
         ea = float(np.abs(fwd.dataset.angles.values - Qp[:, 3:]).max())
     return InverseSolution(sol.t, phi, phid, phidd, res, Pn, kind, singular_times, ep, ea, fwd, valid_until,
-                           stop_reason)
+                           stop_reason, Qp)
