@@ -102,3 +102,10 @@ def test_laplace_command_prints_the_partial_fraction_table(capsys):
     assert "multiplicity" in out and "L_ji,k" in out and "73.5998114761" in out
     doc = json.loads(run_cli(["laplace", "paper-9dof", "--json"], capsys)[0])
     assert doc["multiplicity"][-1] == 2 and doc["coefficients_p2"][0] == "1"
+
+
+@pytest.mark.parametrize("vehicle, scenario", [("paper-9dof-asymmetric", "examples/vehicles/random-track.toml"),
+                                               ("road-2axle", "examples/vehicles/rough-road.toml")])
+def test_example_scenarios_run(capsys, vehicle, scenario):
+    doc = json.loads(run_cli(["simulate", vehicle, scenario, "--json"], capsys)[0])
+    assert doc["comfort"] and all(np.isfinite(w["min_load_n"]) for w in doc["wheels"])
