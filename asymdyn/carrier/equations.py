@@ -21,7 +21,7 @@ from asymdyn.carrier.added_mass import added_mass_matrix
 from asymdyn.carrier.model import CarrierSystem
 from asymdyn.rigid.inertia import mises_inertia
 from asymdyn.rigid.rotation import elementary, kinematic_matrices, orientation
-from asymdyn.rigid.spatial import block_skew, force_cross, screw_transform
+from asymdyn.rigid.spatial import block_skew, cross, force_cross, screw_transform
 
 F_SPIN = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0])  # f_s = (0, e1)
 E1_BLOCK = block_skew([1.0, 0.0, 0.0])  # [<e1>]
@@ -135,17 +135,17 @@ def external_screw(asm: Assembled, position, C1, V, phi, Cs=None) -> np.ndarray:
     masses = np.concatenate([asm.fixed_masses, asm.fw_mass])
     weight = g1[..., None, :] * masses[:, None]
     f = masses.sum() * g1
-    n = np.cross(cogs, weight).sum(axis=-2)
+    n = cross(cogs, weight).sum(axis=-2)
     if asm.buoyancy:
         fb = -asm.buoyancy * g1
-        f, n = f + fb, n + np.cross(asm.buoyancy_center, fb)
+        f, n = f + fb, n + cross(asm.buoyancy_center, fb)
     if len(asm.mounts_at):
         a = asm.mounts_at
         moved = np.asarray(position, dtype=float)[..., None, :] + a @ np.swapaxes(C1, -1, -2) - a  # (..., j, 3), E0
-        vel = (V[..., None, :3] + np.cross(V[..., None, 3:], a)) @ np.swapaxes(C1, -1, -2)
+        vel = (V[..., None, :3] + cross(V[..., None, 3:], a)) @ np.swapaxes(C1, -1, -2)
         f0 = -asm.mounts_k * moved - asm.mounts_c * vel
         f1 = f0 @ C1  # components in E1
-        f, n = f + f1.sum(axis=-2), n + np.cross(a, f1).sum(axis=-2)
+        f, n = f + f1.sum(axis=-2), n + cross(a, f1).sum(axis=-2)
     return np.concatenate([f, n], axis=-1)
 
 

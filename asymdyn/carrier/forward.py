@@ -15,73 +15,80 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from asymdyn.carrier.equations import E1_BLOCK, F_SPIN, Assembled, _mv, assemble_carrier, flywheel_frames, screw_equations
-from asymdyn.carrier.model import CarrierSystem, Free
+from asymdyn.carrier.model import CarrierSystem
 from asymdyn.errors import InputError
 from asymdyn.rigid.rotation import angles_from_matrix, orientation
-from asymdyn.rigid.spatial import force_cross
+from asymdyn.rigid.spatial import cross, force_cross
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a quaternion (x, y, z, w), normalised (stacks over leading axes)."""
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = q / np.sqrt((q * q).sum(axis=-1))[..., None]
     x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
+    R = np.empty(q.shape[:-1] + (3, 3))
+    R[..., 0, 0], R[..., 0, 1], R[..., 0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+    R[..., 1, 0], R[..., 1, 1], R[..., 1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+    R[..., 2, 0], R[..., 2, 1], R[..., 2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+    return R
 
 
 def quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """dq/dt for the body-frame angular velocity omega (q = (x, y, z, w))."""
     v, w = q[:3], q[3]
-    return np.concatenate([0.5 * (w * omega + np.cross(v, omega)), [-0.5 * v @ omega]])
+    return np.concatenate([0.5 * (w * omega + cross(v, omega)), [-0.5 * v @ omega]])
 
 
 class Programme:
-    """phi_s(t), phi_s'(t), phi_s''(t) of the programmed flywheels (free ones: None)."""
+    """phi_s(t), phi_s'(t), phi_s''(t) of the programmed flywheels (free ones: zeros).
+
+    Constant, accelerating and harmonic programmes are one formula,
+    ``phi0 + rate t + acceleration t^2 / 2 + amplitude (sin(w t + phase) - sin(phase))``,
+    evaluated for all flywheels at once; tables (cubic splines) and given callables
+    (the inverse problem's solution) one by one.
+    """
 
     def __init__(self, system: CarrierSystem, override=None):
         self.system = system
         self.phi0 = system.spin_angle0
-        self.funcs = []
+        m = len(system.flywheels)
+        self.rate, self.acc, self.amp, self.omega, self.phase = (np.zeros(m) for _ in range(5))
+        self.special = {}  # flywheel -> callable t -> (phi, phi', phi'')
+        self.free = np.zeros(m, dtype=bool)
         for s, fw in enumerate(system.flywheels):
+            spin = fw.spin
             if override is not None and override[s] is not None:
-                self.funcs.append(override[s])
+                self.special[s] = override[s]
+            elif spin.kind == "free":
+                self.free[s] = True
+            elif spin.kind == "table":
+                self.special[s] = self._table(spin, self.phi0[s])
             else:
-                self.funcs.append(self._programme(fw.spin, self.phi0[s]))
-        self.free = np.array([isinstance(fw.spin, Free) and (override is None or override[s] is None)
-                              for s, fw in enumerate(system.flywheels)], dtype=bool)
+                self.rate[s] = getattr(spin, "rate", 0.0) if spin.kind != "harmonic" else 0.0
+                self.acc[s] = getattr(spin, "acceleration", 0.0)
+                if spin.kind == "harmonic":
+                    self.amp[s], self.omega[s], self.phase[s] = spin.amplitude, 2 * np.pi * spin.frequency, spin.phase
+        self.analytic = ~self.free & np.array([s not in self.special for s in range(m)], dtype=bool)
 
     @staticmethod
-    def _programme(spin, phi0):
-        """(phi, phi', phi'') of one flywheel as functions of t (scalars or arrays)."""
-        k = spin.kind
-        one = np.ones_like
-        if k == "constant":
-            return lambda t: (phi0 + spin.rate * t, spin.rate * one(t), 0.0 * one(t))
-        if k == "accelerating":
-            return lambda t: (phi0 + spin.rate * t + 0.5 * spin.acceleration * t * t,
-                              spin.rate + spin.acceleration * t, spin.acceleration * one(t))
-        if k == "harmonic":
-            w = 2 * np.pi * spin.frequency
-            a, p = spin.amplitude, spin.phase
-            return lambda t: (phi0 + a * (np.sin(w * t + p) - np.sin(p)), a * w * np.cos(w * t + p),
-                              -a * w * w * np.sin(w * t + p))
-        if k == "table":
-            data = _read_table(spin)
-            cs = CubicSpline(data[:, 0], data[:, 1])
-            d1, d2 = cs.derivative(1), cs.derivative(2)
-            return lambda t: (phi0 + cs(t), d1(t), d2(t))
-        return None  # free
+    def _table(spin, phi0):
+        data = _read_table(spin)
+        cs = CubicSpline(data[:, 0], data[:, 1])
+        d1, d2 = cs.derivative(1), cs.derivative(2)
+        return lambda t: (phi0 + cs(t), d1(t), d2(t))
 
     def __call__(self, t):
         """(3, m) at a time, or (3, N, m) at N times: phi, phi', phi'' (0 for free flywheels)."""
         t = np.asarray(t, dtype=float)
-        out = np.zeros((3,) + t.shape + (len(self.funcs),))
-        for s, f in enumerate(self.funcs):
-            if f is not None:
-                out[..., s] = np.asarray(f(t), dtype=float)
+        tt = t[..., None]
+        arg = self.omega * tt + self.phase
+        sin = np.sin(arg)
+        out = np.stack([
+            self.phi0 + self.rate * tt + 0.5 * self.acc * tt * tt + self.amp * (sin - np.sin(self.phase)),
+            self.rate + self.acc * tt + self.amp * self.omega * np.cos(arg),
+            self.acc - self.amp * self.omega**2 * sin,
+        ]) * self.analytic
+        for s, f in self.special.items():
+            out[..., s] = np.asarray(f(t), dtype=float)
         return out
 
 
@@ -145,7 +152,7 @@ def _accelerations(asm, prog, t, y):
         LsT = np.swapaxes(Ls[..., s, :, :], -1, -2)
         Vs = _mv(LsT, V) + F_SPIN * phid[..., s, None]
         gs = np.swapaxes(C1 @ Cs[..., s, :, :], -1, -2) @ asm.gravity
-        weight = np.cross(asm.fw_cog[s], asm.fw_mass[s] * gs)[..., 0]  # e1 . (c x m g)
+        weight = cross(asm.fw_cog[s], asm.fw_mass[s] * gs)[..., 0]  # e1 . (c x m g)
         gyro = (F_SPIN @ Th @ E1_BLOCK) @ LsT  # f^T Theta_s [<e1>] L_s^T
         A[..., 6 + j, :6] = eq.I[..., s]
         A[..., 6 + j, 6 + j] = F_SPIN @ Th @ F_SPIN
@@ -222,7 +229,7 @@ def _dataset(asm, prog, system, t, Y, nf):
         a = asm.mounts_at
         CT = np.swapaxes(C1, -1, -2)
         moved = Y[:, None, :3] + a @ CT - a
-        vel = (V[:, None, :3] + np.cross(V[:, None, 3:], a)) @ CT
+        vel = (V[:, None, :3] + cross(V[:, None, 3:], a)) @ CT
         mounts = -asm.mounts_k * moved - asm.mounts_c * vel
     angles = np.unwrap(angles, axis=0)
     seq = {"ship": ["psi", "theta", "phi"], "aircraft": ["psi", "theta", "phi"], "euler": ["psi1", "phi", "psi2"]}

@@ -61,3 +61,20 @@ def force_cross(V) -> np.ndarray:
     out[..., 3:, :3] = v
     out[..., 3:, 3:] = w
     return out
+
+
+def cross(a, b) -> np.ndarray:
+    """a x b over broadcast stacks (..., 3); much lighter than numpy.cross on small arrays.
+
+    Examples
+    --------
+    >>> cross([1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    array([0., 0., 1.])
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    shape = np.broadcast_shapes(a.shape, b.shape)
+    out = np.empty(shape)
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
