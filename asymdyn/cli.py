@@ -101,7 +101,7 @@ def _modes_table(m: Modes) -> Table:
     return table
 
 
-def _groups_table(m: Modes, coupling: dict | None = None) -> Table:
+def _groups_table(m: Modes) -> Table:
     table = Table(title="Uncoupled groups of coordinates (block structure of M and K)")
     table.add_column("group")
     table.add_column("coordinates")

@@ -115,12 +115,9 @@ class CarrierMotion:
     dataset: object
 
     def to_netcdf(self, path) -> None:
-        from pathlib import Path
+        from asymdyn.vehicle.files import write_atomic
 
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.tmp")
-        self.dataset.to_netcdf(tmp)
-        tmp.replace(path)
+        write_atomic(path, self.dataset.to_netcdf)
 
 
 def _accelerations(asm, prog, t, y):

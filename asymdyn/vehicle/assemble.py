@@ -203,11 +203,28 @@ def _supports(vehicle: Vehicle) -> tuple[tuple[Support, ...], np.ndarray, np.nda
     return tuple(supports), s_idx, d_idx
 
 
-def _input_matrix(A: np.ndarray, coef: np.ndarray, idx: np.ndarray, n_sup: int) -> np.ndarray:
+def support_selection(idx: np.ndarray, n_sup: int) -> np.ndarray:
+    """(n_links, n_supports): 1 where a ground link stands on a support (idx = -1: between bodies)."""
     sel = np.zeros((len(idx), n_sup))
     ground = idx >= 0
     sel[np.nonzero(ground)[0], idx[ground]] = 1.0
-    return np.einsum("si,s,sj->ij", A, coef, sel)
+    return sel
+
+
+def wheel_membership(vehicle: Vehicle) -> tuple[tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
+    """Wheel names, 0/1 matrices of the springs (n_wheels, ns) and dampers (n_wheels, nd) on
+    each wheel, and each wheel's position (mean of its springs' points), (n_wheels, 2)."""
+    v = vehicle
+    names = tuple(dict.fromkeys(v.wheel_of(s) for s in v.springs if v.wheel_of(s)))
+    Ws = np.array([[float(v.wheel_of(s) == w) for s in v.springs] for w in names]).reshape(len(names), -1)
+    Wd = np.array([[float(v.wheel_of(d) == w) for d in v.dampers] for w in names]).reshape(len(names), -1)
+    at = np.array([s.at for s in v.springs], dtype=float).reshape(-1, 2)
+    positions = (Ws @ at) / Ws.sum(axis=1, keepdims=True)
+    return names, Ws, Wd, positions
+
+
+def _input_matrix(A: np.ndarray, coef: np.ndarray, idx: np.ndarray, n_sup: int) -> np.ndarray:
+    return np.einsum("si,s,sj->ij", A, coef, support_selection(idx, n_sup))
 
 
 def _check_restrained(coordinates, M, K) -> None:

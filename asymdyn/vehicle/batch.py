@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.constants import g as STANDARD_GRAVITY
 
-from asymdyn.vehicle.assemble import _supports, assemble_batch
+from asymdyn.vehicle.assemble import _supports, assemble_batch, support_selection, wheel_membership
 from asymdyn.vehicle.model import Vehicle
 from asymdyn.vehicle.parameters import Layout, Parameters
 from asymdyn.vehicle.response import _phi
@@ -60,19 +60,10 @@ class Topology:
         self.layout = Layout.of(vehicle, self.params)
         self.supports, s_idx, d_idx = _supports(vehicle)
         ns = len(self.supports)
-        self.S = _sel(s_idx, ns)
-        self.Sd = _sel(d_idx, ns)
+        self.S = support_selection(s_idx, ns)
+        self.Sd = support_selection(d_idx, ns)
+        self.wheels, self.Ws, self.Wd, self.positions = wheel_membership(vehicle)
         v = vehicle
-        self.wheels = tuple(dict.fromkeys(v.wheel_of(s) for s in v.springs if v.wheel_of(s)))
-        self.Ws = np.array([[1.0 if v.wheel_of(s) == w else 0.0 for s in v.springs] for w in self.wheels])
-        self.Wd = np.array([[1.0 if v.wheel_of(d) == w else 0.0 for d in v.dampers] for w in self.wheels]).reshape(
-            len(self.wheels), len(v.dampers))
-        pos = {}
-        for s in v.springs:
-            w = v.wheel_of(s)
-            if w:
-                pos.setdefault(w, []).append(s.at)
-        self.positions = np.array([np.mean(pos[w], axis=0) for w in self.wheels])
         self.heave = np.array([self.layout.coordinates.index(f"{b.name}.w") for b in v.bodies])
         self.mass_cols = np.array([self.params.index(f"bodies.{b.name}.mass") for b in v.bodies])
         unsprung = {w.name: self.params.index(f"wheels.{w.name}.mass") for w in v.wheels}
@@ -91,13 +82,6 @@ def axle_mean(Q0: np.ndarray, axle: np.ndarray) -> np.ndarray:
     n = axle.max() + 1
     onehot = np.eye(n)[axle]  # (nw, n_axles)
     return (Q0 @ onehot / onehot.sum(axis=0)) @ onehot.T
-
-
-def _sel(idx: np.ndarray, n: int) -> np.ndarray:
-    S = np.zeros((len(idx), n))
-    g = idx >= 0
-    S[np.nonzero(g)[0], idx[g]] = 1.0
-    return S
 
 
 def _scan(E: np.ndarray, u: np.ndarray, growth: float = 1e6) -> np.ndarray:

@@ -144,6 +144,21 @@ def write_vehicle(vehicle: Vehicle, path: str | os.PathLike) -> Path:
     return write_text_atomic(path, tomli_w.dumps(doc))
 
 
+def write_atomic(path: str | os.PathLike, write) -> Path:
+    """Call ``write(tmp_path)`` and rename the result onto `path`: a failure or an
+    interruption leaves no half-written file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     """Write `text` to `path` through a temporary file and a rename."""
     path = Path(path)

@@ -35,7 +35,8 @@ def outputs(system: System, coordinates=True, points=(), wheels=True) -> Outputs
     The dynamic wheel load ``Q - Q0 = -sum k delta - sum c delta'`` over the links
     on each wheel (``delta = a . q - h``).
     """
-    from asymdyn.vehicle.response import _selection, _wheel_matrices
+    from asymdyn.vehicle.assemble import support_selection
+    from asymdyn.vehicle.response import _wheel_matrices
 
     n, ns = system.n, len(system.supports)
     rows = []
@@ -50,8 +51,8 @@ def outputs(system: System, coordinates=True, points=(), wheels=True) -> Outputs
             rows.append((f"{body}@{at[0]:g},{at[1]:g}", "m", e, np.zeros(n), np.zeros(ns), np.zeros(ns)))
     if wheels:
         names, Wk, Wc = _wheel_matrices(system)
-        Ss = _selection(system.spring_support, ns)
-        Sd = _selection(system.damper_support, ns)
+        Ss = support_selection(system.spring_support, ns)
+        Sd = support_selection(system.damper_support, ns)
         for j, w in enumerate(names):
             rows.append((f"wheel {w}", "N", -Wk[j] @ system.spring_influence, -Wc[j] @ system.damper_influence,
                          Wk[j] @ Ss, Wc[j] @ Sd))

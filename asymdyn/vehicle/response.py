@@ -251,34 +251,18 @@ class Response:
 
     def to_netcdf(self, path) -> None:
         """Write the time histories to netCDF, atomically."""
-        from pathlib import Path
+        from asymdyn.vehicle.files import write_atomic
 
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.tmp")
-        self.dataset.to_netcdf(tmp)
-        tmp.replace(path)
+        write_atomic(path, self.dataset.to_netcdf)
 
 
 def _wheel_matrices(system: System):
-    """Which springs and dampers stand on which wheel, with their k and c."""
+    """Which springs and dampers stand on which wheel, weighted by their k and c."""
+    from asymdyn.vehicle.assemble import wheel_membership
+
     v = system.vehicle
-    names = list(dict.fromkeys(v.wheel_of(s) for s in v.springs if v.wheel_of(s)))
-    Wk = np.zeros((len(names), len(v.springs)))
-    Wc = np.zeros((len(names), len(v.dampers)))
-    for i, s in enumerate(v.springs):
-        if v.wheel_of(s):
-            Wk[names.index(v.wheel_of(s)), i] = s.k
-    for i, d in enumerate(v.dampers):
-        if v.wheel_of(d):
-            Wc[names.index(v.wheel_of(d)), i] = d.c
-    return names, Wk, Wc
-
-
-def _selection(idx: np.ndarray, n_sup: int) -> np.ndarray:
-    S = np.zeros((len(idx), n_sup))
-    g = idx >= 0
-    S[np.nonzero(g)[0], idx[g]] = 1.0
-    return S
+    names, Ws, Wd, _ = wheel_membership(v)
+    return list(names), Ws * np.array([s.k for s in v.springs]), Wd * np.array([d.c for d in v.dampers])
 
 
 def simulate(vehicle, scenario, q0=None, qd0=None, limit: float | None = None) -> Response:
@@ -306,7 +290,7 @@ def simulate(vehicle, scenario, q0=None, qd0=None, limit: float | None = None) -
     """
     import xarray as xr
 
-    from asymdyn.vehicle.assemble import assemble, point_rows
+    from asymdyn.vehicle.assemble import assemble, point_rows, support_selection
     from asymdyn.vehicle.assess import EN14363_LIMIT, assess_wheel_loads
     from asymdyn.vehicle.excitation import support_inputs, with_extent
     from asymdyn.vehicle.static import static_state
@@ -329,8 +313,8 @@ def simulate(vehicle, scenario, q0=None, qd0=None, limit: float | None = None) -
     st = static_state(vehicle, system)
 
     v = vehicle
-    Ss = _selection(system.spring_support, len(system.supports))
-    Sd = _selection(system.damper_support, len(system.supports))
+    Ss = support_selection(system.spring_support, len(system.supports))
+    Sd = support_selection(system.damper_support, len(system.supports))
     defl = r.q @ system.spring_influence.T - h @ Ss.T
     defl_rate = r.qd @ system.damper_influence.T - hd @ Sd.T
     k = np.array([s.k for s in v.springs])
