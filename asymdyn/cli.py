@@ -602,12 +602,16 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, n
 
     SCENARIO is a scenario TOML file or a built-in one (bump-left, twist).
     """
+    from asymdyn.vehicle.outputs import FIGURE_OUTPUTS
     from asymdyn.vehicle.response import simulate
 
     v = _vehicle(vehicle)
     sc = _scenario(scenario)
+    outputs = "all" if out_file else FIGURE_OUTPUTS if plot else None  # the file has every history
     with err.status("simulating ..."):
-        r = simulate(v, sc, limit=limit, reference=reference, unsprung=not no_unsprung, contact=contact)
+        r = simulate(
+            v, sc, limit=limit, reference=reference, unsprung=not no_unsprung, contact=contact, outputs=outputs
+        )
     if out_file:
         r.to_netcdf(out_file)
         err.print(f"wrote {out_file}")

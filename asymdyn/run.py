@@ -17,6 +17,7 @@ from asymdyn.vehicle.criteria import Reference, TwistUnloading, Unloading
 from asymdyn.vehicle.excitation import Scenario
 from asymdyn.vehicle.modal import Modes, modes
 from asymdyn.vehicle.model import GROUND, Vehicle
+from asymdyn.vehicle.outputs import FIGURE_OUTPUTS
 from asymdyn.vehicle.response import Response, simulate
 from asymdyn.vehicle.static import StaticState, static_state
 from asymdyn.vehicle.twist import TwistTest, twist_test
@@ -105,7 +106,7 @@ def main_job(
     system = assemble(vehicle)
     m = modes(system)
     st = static_state(vehicle, system)
-    response = simulate(vehicle, scenario, limit=limit, reference=reference, unsprung=unsprung)
+    response = simulate(vehicle, scenario, limit=limit, reference=reference, unsprung=unsprung, outputs=FIGURE_OUTPUTS)
     space = ParameterSpace(vehicle, scenario, unsprung)
     criterion = Unloading(limit=limit, reference=reference)
     ranges = tuple(

@@ -170,6 +170,80 @@ class WheelLoadExtremes:
         return dataclasses.replace(self, min_load=np.maximum(self.min_load, 0.0))
 
 
+class LoadTracker:
+    """The extremes of a load history seen chunk by chunk (a streaming run, or the
+    chunks of one): smallest and largest Q of every wheel with their sample, and the
+    first sample where it reached zero.
+
+    Parameters
+    ----------
+    n_wheels : int
+
+    Examples
+    --------
+    >>> tr = LoadTracker(1)
+    >>> tr.update(0, np.array([[5e4], [3e4]]))
+    >>> tr.update(2, np.array([[-1e3], [6e4]]))
+    >>> tr.min_load.tolist(), tr.argmin.tolist(), tr.argmax.tolist(), tr.first_lost.tolist()
+    ([-1000.0], [2], [3], [2])
+    """
+
+    def __init__(self, n_wheels: int):
+        self.min_load = np.full(n_wheels, np.inf)
+        self.max_load = np.full(n_wheels, -np.inf)
+        self.argmin = np.zeros(n_wheels, dtype=int)
+        self.argmax = np.zeros(n_wheels, dtype=int)
+        self.first_lost = np.full(n_wheels, -1)
+
+    def update(self, k0: int, loads: np.ndarray) -> None:
+        """Take in the loads of samples k0, k0 + 1, ...
+
+        Parameters
+        ----------
+        k0 : int
+            Index of the chunk's first sample.
+        loads : ndarray (L, n_wheels)
+            N.
+        """
+        cols = np.arange(loads.shape[1])
+        i, j = loads.argmin(axis=0), loads.argmax(axis=0)
+        lo, hi = loads[i, cols], loads[j, cols]
+        better = lo < self.min_load  # strict: the first sample of a tie, as argmin over the whole
+        self.min_load = np.where(better, lo, self.min_load)
+        self.argmin = np.where(better, k0 + i, self.argmin)
+        better = hi > self.max_load
+        self.max_load = np.where(better, hi, self.max_load)
+        self.argmax = np.where(better, k0 + j, self.argmax)
+        if np.any(lo <= 0):
+            lost = loads <= 0
+            first = np.where(lost.any(axis=0), k0 + lost.argmax(axis=0), -1)
+            self.first_lost = np.where(self.first_lost < 0, first, self.first_lost)
+
+    def extremes(self, static: np.ndarray, wheels: Sequence[str], positions) -> WheelLoadExtremes:
+        """The extremes so far as :class:`WheelLoadExtremes` (B = 1).
+
+        Parameters
+        ----------
+        static : ndarray (n_wheels,)
+            Q0, N.
+        wheels : sequence of str
+        positions : array_like (n_wheels, 2)
+
+        Returns
+        -------
+        WheelLoadExtremes
+        """
+        return WheelLoadExtremes(
+            tuple(wheels),
+            np.asarray(positions, dtype=float).reshape(-1, 2),
+            np.asarray(static, dtype=float)[None],
+            self.min_load[None],
+            self.max_load[None],
+            self.argmin[None],
+            self.argmax[None],
+        )
+
+
 class Criterion(Protocol):
     """What a safety criterion is: a name, a limit, and a figure per wheel (larger is worse).
 
@@ -519,15 +593,47 @@ def assess_wheel_loads(
     >>> round(a.max_unloading_ratio, 3), a.safe, a.wheels[0].s_worst_m
     (0.571, True, 8.0)
     """
+    tracker = LoadTracker(loads.shape[1])
+    tracker.update(0, loads)
+    return assess_tracked(t, tracker, static, names, positions, speed, criterion)
+
+
+def assess_tracked(
+    t: np.ndarray,
+    tracker: LoadTracker,
+    static: np.ndarray,
+    names: Sequence[str],
+    positions: Sequence,
+    speed: float,
+    criterion: Unloading | None = None,
+) -> Assessment:
+    """:func:`assess_wheel_loads` from the extremes a :class:`LoadTracker` kept.
+
+    Parameters
+    ----------
+    t : ndarray (N,)
+        The sample times (or any array indexable by sample).
+    tracker : LoadTracker
+    static : ndarray (n_wheels,)
+        Q0, N.
+    names, positions : sequences
+        Wheel names and (X, Y).
+    speed : float
+        m/s.
+    criterion : Unloading, optional
+
+    Returns
+    -------
+    Assessment
+    """
     criterion = criterion or Unloading()
-    ex = WheelLoadExtremes.from_history(loads, static, names, np.asarray(positions, dtype=float))
+    ex = tracker.extremes(static, names, positions)
     ratio, where = (x[0] for x in criterion.per_wheel(ex))
     Q0 = criterion.reference_load(ex)[0]
-    lost = loads <= 0
     out = []
     for j, name in enumerate(names):
         k = int(where[j])
-        first_lost = int(np.argmax(lost[:, j])) if lost[:, j].any() else None
+        first_lost = int(tracker.first_lost[j])
         out.append(
             WheelAssessment(
                 name=name,
@@ -538,8 +644,8 @@ def assess_wheel_loads(
                 max_unloading_ratio=float(ratio[j]),
                 t_worst_s=float(t[k]),
                 s_worst_m=float(speed * t[k] + ex.positions[j, 0]),
-                contact_lost=first_lost is not None,
-                t_contact_lost_s=None if first_lost is None else float(t[first_lost]),
+                contact_lost=first_lost >= 0,
+                t_contact_lost_s=None if first_lost < 0 else float(t[first_lost]),
                 reference_load_n=float(Q0[j]),
             )
         )

@@ -210,26 +210,10 @@ def support_inputs(scenario: Scenario, supports, t: np.ndarray) -> tuple[np.ndar
     h, hd, s : ndarray (N, n_supports)
         m, m/s, m.
     """
-    X = np.array([sup.at[0] for sup in supports])
-    Y = np.array([sup.at[1] for sup in supports])
-    s = scenario.speed * t[:, None] + X[None, :]
-    wl = np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5))
-    assert scenario.right is not None  # set by the validator
-    zl, zr = scenario.left.elevation(s), scenario.right.elevation(s)
-    gl, gr = scenario.left.slope(s), scenario.right.slope(s)
-    h = wl * zl + (1 - wl) * zr
-    hd = scenario.speed * (wl * gl + (1 - wl) * gr)
-    for side, prof in (("left", scenario.left), ("right", scenario.right)):
-        if isinstance(prof, Sampled):
-            xs, _ = prof.samples()
-            cols = (Y >= 0) if side == "left" else (Y <= 0)
-            if cols.any() and (s[:, cols].min() < xs[0] - 1e-9 or s[:, cols].max() > xs[-1] + 1e-9):
-                raise InputError(
-                    f"{side}.path" if isinstance(prof, FileProfile) else side,
-                    f"the profile covers s = {xs[0]:g} .. {xs[-1]:g} m but the wheels run over "
-                    f"s = {s[:, cols].min():g} .. {s[:, cols].max():g} m",
-                )
-    return h, hd, s
+    check_coverage(scenario, supports, t)
+    h, hd, _ = support_motion(scenario, supports, t, accelerations=False)
+    X = np.array([sup.at[0] for sup in supports], dtype=float)
+    return h, hd, scenario.speed * t[:, None] + X[None, :]
 
 
 def support_accelerations(scenario: Scenario, supports, t: np.ndarray) -> np.ndarray:
@@ -258,27 +242,91 @@ def support_accelerations(scenario: Scenario, supports, t: np.ndarray) -> np.nda
     ndarray (N, n_supports)
         m/s^2.
     """
+    return support_motion(scenario, supports, t)[2]
+
+
+def check_coverage(scenario: Scenario, supports, t: np.ndarray) -> None:
+    """Refuse a sampled profile that does not cover the track the supports run over.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    supports : sequence of Support
+    t : ndarray (N,)
+        Increasing times, s.
+
+    Raises
+    ------
+    InputError
+        Naming the profile's side and both ranges.
+    """
     X = np.array([sup.at[0] for sup in supports])
     Y = np.array([sup.at[1] for sup in supports])
+    for side in ("left", "right"):
+        prof = getattr(scenario, side)
+        cols = (Y >= 0) if side == "left" else (Y <= 0)
+        if not isinstance(prof, Sampled) or not cols.any():
+            continue
+        xs, _ = prof.samples()
+        lo, hi = scenario.speed * t[0] + X[cols].min(), scenario.speed * t[-1] + X[cols].max()
+        if lo < xs[0] - 1e-9 or hi > xs[-1] + 1e-9:
+            raise InputError(
+                f"{side}.path" if isinstance(prof, FileProfile) else side,
+                f"the profile covers s = {xs[0]:g} .. {xs[-1]:g} m but the wheels run over s = {lo:g} .. {hi:g} m",
+            )
+
+
+def support_motion(
+    scenario: Scenario, supports, t: np.ndarray, accelerations: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """h, h' and h'' of every support, (N, n_supports) each, in one pass over each profile (see :func:`support_inputs`, :func:`support_accelerations`).
+
+    `t` may be one chunk of a longer uniform record: an impulse between two chunks is
+    split between them as it would be in one.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    supports : sequence of Support
+    t : ndarray (N,)
+        Uniform times, s.
+    accelerations : bool
+        False: h'' is returned as zeros (not computed).
+
+    Returns
+    -------
+    h, hd, hdd : ndarray (N, n_supports)
+        m, m/s, m/s^2.
+    """
+    X = np.array([sup.at[0] for sup in supports], dtype=float)
+    Y = np.array([sup.at[1] for sup in supports])
     v = scenario.speed
-    s = v * t[:, None] + X[None, :]
     wl = np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5))
     assert scenario.right is not None  # set by the validator
-    out = np.zeros_like(s)
     N = len(t)
+    h, hd, hdd = (np.zeros((N, len(X))) for _ in range(3))
     dt = float(t[1] - t[0]) if N > 1 else 1.0
     for prof, weight in ((scenario.left, wl), (scenario.right, 1 - wl)):
-        out += weight * v**2 * prof.curvature(s)
-        sk, jump = prof.kinks()
-        if not sk.size or N < 2:
+        cols = np.nonzero(weight)[0]
+        if not cols.size:
             continue
-        tk = (sk[:, None] - X[None, :]) / v - t[0]  # (kinks, supports): when each support meets each kink
-        pos = tk / dt
+        prof.add_motion(t, v, X, weight, h, hd, hdd, accelerations)
+        sk, jump = prof.kinks()
+        if not accelerations or not sk.size or N < 2:
+            continue
+        w = weight[cols]
+        # only the kinks the chunk runs over (and one step either side)
+        lo, hi = np.searchsorted(sk, [v * t[0] + X[cols].min() - v * dt, v * t[-1] + X[cols].max() + v * dt])
+        sk, jump = sk[lo:hi], jump[lo:hi]
+        if not sk.size:
+            continue
+        pos = ((sk[:, None] - X[None, cols]) / v - t[0]) / dt  # (kinks, supports): when each meets each
         k0 = np.floor(pos).astype(int)
         frac = pos - k0
-        col = np.broadcast_to(np.arange(len(X)), k0.shape)
-        area = weight[None, :] * v * jump[:, None] / dt  # impulse / dt
-        for idx, w in ((k0, 1 - frac), (k0 + 1, frac)):
+        col = np.broadcast_to(cols, k0.shape)
+        area = w[None, :] * v * jump[:, None] / dt  # impulse / dt
+        flat = hdd.reshape(-1)  # a view: the impulses go straight in
+        for idx, wt in ((k0, 1 - frac), (k0 + 1, frac)):
             ok = (idx >= 0) & (idx < N)
-            np.add.at(out, (idx[ok], col[ok]), (area * w)[ok])
-    return out
+            np.add.at(flat, (idx * len(X) + col)[ok], (area * wt)[ok])
+    return h, hd, hdd

@@ -14,18 +14,20 @@ uncoupled, and each complex mode follows the exact one-step recursion
 
     z[k+1] = e^(lambda dt) z[k] + dt (phi1 - phi2)(lambda dt) r[k] + dt phi2(lambda dt) r[k+1]
 
-run over all time steps at once as a first-order IIR filter (``scipy.signal.lfilter``,
-compiled): no Python loop over time steps.
+run over a chunk of time steps in one compiled pass (numba; :class:`ModalRecursion`):
+no Python loop over time steps. Every output is then a matrix product of the modes'
+states and the inputs.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 from scipy.sparse.csgraph import connected_components
 
+from asymdyn.compiled import modal_recursion
 from asymdyn.defaults import RESPONSE_CHUNK, SAMPLES_PER_PERIOD
 from asymdyn.errors import InputError
 from asymdyn.vehicle.assemble import System
@@ -122,115 +124,185 @@ def foh_response(
     >>> round(float(r.q[-1, 0]), 12)           # 1 - cos(pi): a step on a unit oscillator
     2.0
     """
-    n = system.n
-    N = len(t)
+    n, ns = system.n, h.shape[1]
+    width = 3 * n + 3 * ns
+    maps = {name: (np.eye(n, width, i * n), np.zeros(n)) for i, name in enumerate(("q", "qd", "qdd"))}
+    zero = np.zeros((min(len(t), RESPONSE_CHUNK), ns))
+    out = modal_outputs(system, t, lambda k0, k1: (h[k0:k1], hd[k0:k1], zero[: k1 - k0]), maps, q0, qd0)
+    return StateResponse(t, out["q"], out["qd"], out["qdd"])
+
+
+def modal_outputs(
+    system: System,
+    t: np.ndarray,
+    inputs: Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]],
+    maps: dict[str, tuple[np.ndarray, np.ndarray]],
+    q0: np.ndarray | None = None,
+    qd0: np.ndarray | None = None,
+    sink: Callable[[int, dict[str, np.ndarray]], None] | None = None,
+    store: bool = True,
+) -> dict[str, np.ndarray]:
+    """Outputs ``y = G (q, q', q'', h, h', h'') + c`` of the exact response, chunk by chunk.
+
+    The inputs are asked for one chunk of time at a time, each output is one matrix
+    product of the modes' states and the inputs per chunk (:class:`ModalRecursion`), and
+    nothing of size N is formed but the outputs kept.
+
+    Parameters
+    ----------
+    system : System
+    t : ndarray (N,)
+        Uniform sample times, s.
+    inputs : callable (k0, k1) -> (h, h', h'')
+        The support motion at samples k0..k1-1, each (k1 - k0, n_supports).
+    maps : dict of str to (G, c)
+        G (k, 3 n + 3 n_supports) on ``(q, q', q'', h, h', h'')``, c (k,).
+    q0, qd0 : ndarray (n,), optional
+        Initial displacements and velocities (default 0).
+    sink : callable (k0, chunk outputs), optional
+        Called with every chunk's outputs (a streaming consumer).
+    store : bool
+        Keep the whole histories (False: only the sink sees them).
+
+    Returns
+    -------
+    dict of str to ndarray (N, k)
+        Empty when not `store`.
+    """
+    n, N = system.n, len(t)
     dt = float(t[1] - t[0]) if N > 1 else 1.0
-    q0 = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float)
-    qd0 = np.zeros(n) if qd0 is None else np.asarray(qd0, dtype=float)
-    blocks = []
-    for idx in _blocks(system):
-        M = system.M[np.ix_(idx, idx)]
-        C = system.C[np.ix_(idx, idx)]
-        K = system.K[np.ix_(idx, idx)]
-        Bk, Bc = system.B_k[idx], system.B_c[idx]
-        m = len(idx)
-        Mi = np.linalg.inv(M)
-        A = np.block([[np.zeros((m, m)), Mi], [-K, -C @ Mi]])
-        B = np.vstack([Mi @ Bc, Bk - C @ Mi @ Bc])
-        x0 = np.concatenate([q0[idx], M @ qd0[idx] - Bc @ h[0]])
-        blocks.append((idx, m, Mi, Bc, ModalFilter(A, B, x0, h[0], dt)))
-    Minv = np.linalg.inv(system.M)
-    # coordinate-major storage: each chunk is written as contiguous rows; returned as .T views
-    q, qd, qdd = (np.empty((n, N)) for _ in range(3))
+    h0, hd0, hdd0 = inputs(0, min(N, RESPONSE_CHUNK))
+    ns = h0.shape[1]
+    rec = ModalRecursion(system, dt, h0[0], q0, qd0)
+    m2 = 2 * rec.m
+    T = rec.state_map()
+    P = np.zeros((3 * n + 3 * ns, m2 + 3 * ns))  # (q, q', q'', h, h', h'') from (Re z, Im z, h, h', h'')
+    P[: 3 * n] = T
+    P[3 * n :, m2:] = np.eye(3 * ns)
+    # each output's map on the engine's state, transposed and contiguous: BLAS with out=
+    GT = {name: (np.ascontiguousarray((G @ P).T), np.asarray(c, dtype=float)) for name, (G, c) in maps.items()}
+    out = {name: np.empty((N, G.shape[1])) for name, (G, _) in GT.items()} if store else {}
+    S = np.empty((min(RESPONSE_CHUNK, N), m2 + 3 * ns))
     for k0 in range(0, N, RESPONSE_CHUNK):  # chunks of time, not time steps: each pass is vectorised
-        hc = np.ascontiguousarray(h[k0 : k0 + RESPONSE_CHUNK].T)
-        qc, qdc = np.empty((n, hc.shape[1])), np.empty((n, hc.shape[1]))
-        for idx, m, Mi, Bc, filt in blocks:
-            x = filt.run(hc)
-            qc[idx] = x[:m]
-            qdc[idx] = Mi @ (x[m:] + Bc @ hc)
-        q[:, k0 : k0 + RESPONSE_CHUNK] = qc
-        qd[:, k0 : k0 + RESPONSE_CHUNK] = qdc
-        forces = system.B_k @ hc + system.B_c @ hd[k0 : k0 + RESPONSE_CHUNK].T - system.C @ qdc - system.K @ qc
-        qdd[:, k0 : k0 + RESPONSE_CHUNK] = Minv @ forces
-    return StateResponse(t, q.T, qd.T, qdd.T)
+        k1 = min(k0 + RESPONSE_CHUNK, N)
+        hc, hdc, hddc = (h0, hd0, hdd0) if k0 == 0 else inputs(k0, k1)
+        Sc = S[: k1 - k0]
+        rec.run(hc, Sc[:, :m2])
+        Sc[:, m2 : m2 + ns] = hc
+        Sc[:, m2 + ns : m2 + 2 * ns] = hdc
+        Sc[:, m2 + 2 * ns :] = hddc
+        chunk = {}
+        for name, (G, c) in GT.items():
+            y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
+            np.matmul(Sc, G, out=y)
+            if np.any(c):
+                y += c
+            chunk[name] = y
+        if sink is not None:
+            sink(k0, chunk)
+    return out
 
 
-class ModalFilter:
-    """x' = A x + B h, h linear between samples, integrated exactly chunk by chunk.
+class ModalRecursion:
+    """x' = A x + B h over all uncoupled groups, h linear between samples, run exactly.
 
-    Complex modes come in conjugate pairs: only the upper one of each pair is run, in
-    real arithmetic -- ``z = (b_now + b_prev q^-1) / (1 - E q^-1) r`` is rewritten with
-    the real denominator ``(1 - E q^-1)(1 - conj(E) q^-1)`` and the numerator
-    ``P = (b_now + b_prev q^-1)(1 - conj(E) q^-1)``, so that each mode costs two real
-    ``lfilter`` passes; real eigenvalues (overdamped modes) take one. The initial
-    state is the filters' past: ``z[-1] = (z0 - b_now r[0]) / E``, inputs at rest.
-    Time runs in chunks (filter states carried over) so that every temporary array
-    stays small: the work is bound by memory traffic, not arithmetic.
+    Each group's state matrix (see the module's docstring) is diagonalised on its own
+    (the groups' modes may coincide, their eigenvectors must not mix); complex modes
+    come in conjugate pairs and only the upper one of each is run, real ones (overdamped)
+    as they are. A mode z follows
+
+        z[k+1] = E z[k] + b_prev r[k] + b_now r[k+1],   r = W B h,
+
+    in one compiled pass per chunk of time (:func:`modal_recursion`), its state carried
+    from chunk to chunk. ``z`` is returned as its real and imaginary parts, and every
+    output of the vehicle is a linear map of ``(Re z, Im z, h, h', h'')``
+    (:meth:`state_map`), so a response is one matrix product per output and chunk.
+
+    Parameters
+    ----------
+    system : System
+    dt : float
+        Sample step, s.
+    h0 : ndarray (n_supports,)
+        The support displacements at the first sample.
+    q0, qd0 : ndarray (n,), optional
+        Initial displacements and velocities (default 0).
     """
 
-    def __init__(self, A: np.ndarray, B: np.ndarray, x0: np.ndarray, h0: np.ndarray, dt: float):
-        lam, V = np.linalg.eig(A)
-        W = np.linalg.inv(V)
-        z0 = W @ x0
-        tol = 1e-9 * np.abs(lam).max()
-        self.pair = np.nonzero(lam.imag > tol)[0]
-        self.real = np.nonzero(np.abs(lam.imag) <= tol)[0]
+    def __init__(self, system: System, dt: float, h0: np.ndarray, q0=None, qd0=None):
+        n = system.n
+        q0 = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float)
+        qd0 = np.zeros(n) if qd0 is None else np.asarray(qd0, dtype=float)
+        lams, WBs, Vq, Vp, z0s = [], [], [], [], []
+        for idx in _blocks(system):
+            M, C, K = (X[np.ix_(idx, idx)] for X in (system.M, system.C, system.K))
+            Bk, Bc = system.B_k[idx], system.B_c[idx]
+            m = len(idx)
+            Mi = np.linalg.inv(M)
+            A = np.block([[np.zeros((m, m)), Mi], [-K, -C @ Mi]])
+            B = np.vstack([Mi @ Bc, Bk - C @ Mi @ Bc])
+            lam, V = np.linalg.eig(A)
+            W = np.linalg.inv(V)
+            tol = 1e-9 * np.abs(lam).max()
+            keep = np.nonzero(lam.imag > tol)[0]
+            real = np.nonzero(np.abs(lam.imag) <= tol)[0]
+            sel = np.concatenate([keep, real])
+            weight = np.concatenate([np.full(len(keep), 2.0), np.ones(len(real))])  # x = 2 Re(V z) for a pair
+            x0 = np.concatenate([q0[idx], M @ qd0[idx] - Bc @ h0])
+            Vb = V[:, sel] * weight
+            vq, vp = np.zeros((n, len(sel)), complex), np.zeros((n, len(sel)), complex)
+            vq[idx], vp[idx] = Vb[:m], Vb[m:]
+            lams.append(lam[sel])
+            WBs.append((W @ B)[sel])
+            Vq.append(vq)
+            Vp.append(vp)
+            z0s.append((W @ x0)[sel])
+        lam = np.concatenate(lams)
+        WB = np.concatenate(WBs)
+        self.m = len(lam)
+        self.system = system
+        self.Vq, self.Vp = np.hstack(Vq), np.hstack(Vp)
         E = np.exp(lam * dt)
         p1, p2 = phi_functions(lam * dt)
-        bn, bp = dt * p2, dt * (p1 - p2)  # weights of r[k+1] and r[k]
-        WB = W @ B
-        z_past = (z0 - bn * (WB @ h0)) / E
-        pr = self.pair
-        self.Wr, self.Wi = np.ascontiguousarray(WB[pr].real), np.ascontiguousarray(WB[pr].imag)
-        self.V2r, self.V2i = np.ascontiguousarray(2 * V[:, pr].real), np.ascontiguousarray(2 * V[:, pr].imag)
-        self.den, self.state = [], []
-        num = np.zeros((len(pr), 3), dtype=complex)
-        for j, i in enumerate(pr):
-            den = np.array([1.0, -2 * E[i].real, abs(E[i]) ** 2])
-            num[j] = [bn[i], bp[i] - np.conj(E[i]) * bn[i], -np.conj(E[i]) * bp[i]]
-            past = [z_past[i], z_past[i] / E[i]]  # the free response: past outputs, inputs at rest
-            self.den.append(den)
-            self.state.append(
-                np.stack(
-                    [
-                        scipy.signal.lfiltic([1.0], den, [x.real for x in past]),
-                        scipy.signal.lfiltic([1.0], den, [x.imag for x in past]),
-                    ]
-                )
-            )
-        self.num_r, self.num_i = num.real[:, :, None], num.imag[:, :, None]
-        self.history = np.zeros((2, len(pr), 2))  # last two samples of (Re r, Im r)
-        rl = self.real
-        self.Wx = np.ascontiguousarray(WB[rl].real)
-        self.Vx = np.ascontiguousarray(V[:, rl].real)
-        self.real_filters = [(np.array([bn[i].real, bp[i].real]), np.array([1.0, -E[i].real])) for i in rl]
-        self.real_states = [scipy.signal.lfiltic(b, a, [z_past[i].real]) for (b, a), i in zip(self.real_filters, rl)]
+        self.E, self.b_now, self.b_prev = E, dt * p2, dt * (p1 - p2)
+        # r = W B h as one real product: [Re r, Im r] = h @ WBt
+        self.WBt = np.ascontiguousarray(np.hstack([WB.real.T, WB.imag.T]))
+        z0 = np.concatenate(z0s)
+        r0 = WB @ h0
+        # the state before the first sample, inputs at rest: one step of the recursion gives z0
+        self.z = (z0 - self.b_now * r0) / E
+        self.r_prev = np.zeros(self.m, complex)
 
-    def run(self, hc: np.ndarray) -> np.ndarray:
-        """The state over one chunk of inputs hc (n_supports x L), as (2m x L)."""
-        out = np.zeros((self.V2r.shape[0] if len(self.pair) else self.Vx.shape[0], hc.shape[1]))
-        if len(self.pair):
-            L = hc.shape[1]
-            Gr = np.concatenate([self.history[0], self.Wr @ hc], axis=1)  # with the two samples before
-            Gi = np.concatenate([self.history[1], self.Wi @ hc], axis=1)
-            self.history = np.stack([Gr[:, -2:], Gi[:, -2:]])
-            # the numerator P (3 taps, complex) for all modes at once, in real arithmetic
-            U = np.zeros((len(self.pair), 2, L))
-            for tap in range(3):
-                gr, gi = Gr[:, 2 - tap : 2 - tap + L], Gi[:, 2 - tap : 2 - tap + L]
-                pr, pi = self.num_r[:, tap], self.num_i[:, tap]
-                U[:, 0] += pr * gr - pi * gi
-                U[:, 1] += pr * gi + pi * gr
-            for j in range(len(self.pair)):  # the real denominator, one compiled pass a mode
-                U[j], self.state[j] = scipy.signal.lfilter([1.0], self.den[j], U[j], axis=1, zi=self.state[j])
-            out += self.V2r @ U[:, 0] - self.V2i @ U[:, 1]  # x = 2 Re(V z)
-        if len(self.real):
-            G = self.Wx @ hc
-            for j, (b, a) in enumerate(self.real_filters):
-                G[j], self.real_states[j] = scipy.signal.lfilter(b, a, G[j], zi=self.real_states[j])
-            out += self.Vx @ G
-        return out
+    def run(self, hc: np.ndarray, out: np.ndarray) -> None:
+        """Advance over one chunk of inputs.
+
+        Parameters
+        ----------
+        hc : ndarray (L, n_supports)
+            Support displacements at the chunk's samples.
+        out : ndarray (L, 2 m)
+            Receives (Re z, Im z) at those samples.
+        """
+        R = hc @ self.WBt
+        modal_recursion(self.E, self.b_now, self.b_prev, R, self.z, self.r_prev, out)
+
+    def state_map(self) -> np.ndarray:
+        """(3 n, 2 m + 3 n_supports): q, q' and q'' from (Re z, Im z, h, h', h'').
+
+        Returns
+        -------
+        ndarray
+            Rows: q, then q', then q''.
+        """
+        s = self.system
+        n, ns = s.n, s.B_k.shape[1]
+        Minv = np.linalg.inv(s.M)
+        zero = np.zeros((n, ns))
+        q = np.hstack([self.Vq.real, -self.Vq.imag, zero, zero, zero])
+        p = np.hstack([self.Vp.real, -self.Vp.imag, zero, zero, zero])
+        qd = Minv @ (p + np.hstack([np.zeros((n, 2 * self.m)), s.B_c, zero, zero]))
+        forces = np.hstack([np.zeros((n, 2 * self.m)), s.B_k, s.B_c, zero]) - s.C @ qd - s.K @ q
+        return np.vstack([q, qd, Minv @ forces])
 
 
 def check_time_step(system: System, dt: float, samples_per_period: int = SAMPLES_PER_PERIOD) -> None:

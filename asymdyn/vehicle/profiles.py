@@ -24,6 +24,7 @@ from typing import Annotated, Literal, Union
 import numpy as np
 from pydantic import Field, model_validator
 
+from asymdyn.compiled import add_profile_motion
 from asymdyn.io import read_table
 from asymdyn.units import Length
 from asymdyn.validation import Frozen
@@ -110,6 +111,56 @@ class Shape(Frozen):
             Track positions (m) and slope jumps ``dz/ds(s+) - dz/ds(s-)``.
         """
         return np.zeros(0), np.zeros(0)
+
+    def values(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """z, dz/ds and the smooth part of d^2z/ds^2 at once (a sampled profile locates
+        each s among its points only once).
+
+        Parameters
+        ----------
+        s : ndarray
+            Track positions, m.
+
+        Returns
+        -------
+        z, slope, curvature : ndarray
+            m, 1, 1/m.
+        """
+        return self.elevation(s), self.slope(s), self.curvature(s)
+
+    def add_motion(
+        self,
+        t: np.ndarray,
+        speed: float,
+        X: np.ndarray,
+        w: np.ndarray,
+        h: np.ndarray,
+        hd: np.ndarray,
+        hdd: np.ndarray,
+        accelerations: bool = True,
+    ) -> None:
+        """Add ``w`` times the profile's motion under points at ``s = speed t + X``:
+        height to `h`, its rate ``speed z'`` to `hd`, ``speed^2 z''`` (the smooth part) to `hdd`.
+
+        Parameters
+        ----------
+        t : ndarray (L,)
+            s.
+        speed : float
+            m/s.
+        X, w : ndarray (C,)
+            Each point's offset (m) and weight (columns with w = 0 are skipped).
+        h, hd, hdd : ndarray (L, C)
+            Added to.
+        accelerations : bool
+            False: leave `hdd` alone.
+        """
+        cols = np.nonzero(w)[0]
+        z, g, k = self.values(speed * t[:, None] + X[None, cols])
+        h[:, cols] += w[cols] * z
+        hd[:, cols] += w[cols] * speed * g
+        if accelerations:
+            hdd[:, cols] += w[cols] * speed**2 * k
 
     def end(self) -> float:
         """Track position after which the profile is flat (inf: never)."""
@@ -334,20 +385,54 @@ class Sampled(Shape):
         raise NotImplementedError
 
     def elevation(self, s):
-        xs, zs = self.samples()
-        return np.interp(s, xs, zs, left=zs[0], right=zs[-1])
+        return self.values(s)[0]
 
     def slope(self, s):
+        return self.values(s)[1]
+
+    def curvature(self, s):
+        return self.values(s)[2]
+
+    def values(self, s):
+        s = np.asarray(s, dtype=float)
+        cols = s.reshape(-1, 1) if s.ndim <= 1 else s.reshape(s.shape[0], -1)
+        out = [np.zeros_like(cols) for _ in range(3)]
+        one, zero = np.ones(1), np.zeros(1)
+        for j in range(cols.shape[1]):
+            part = [np.zeros((cols.shape[0], 1)) for _ in range(3)]
+            add_profile_motion(*self.table()[:5], np.ascontiguousarray(cols[:, j]), 1.0, zero, one, one, one, *part)
+            for o, p in zip(out, part):
+                o[:, j] = p[:, 0]
+        return tuple(o.reshape(s.shape) for o in out)
+
+    def add_motion(self, t, speed, X, w, h, hd, hdd, accelerations=True):
+        xs, zs, gs, ks, dks = self.table()[:5]
+        # one compiled pass per support: no search per sample, no temporaries
+        add_profile_motion(xs, zs, gs, ks, dks, t, speed, X, w, w * speed, w * speed**2 * accelerations, h, hd, hdd)
+
+    def table(self) -> tuple[np.ndarray, ...]:
+        """The points, the slopes between them, the curvature at them and its slopes, and
+        the slope jump at every point (computed once per profile).
+
+        Returns
+        -------
+        xs, zs, gs, ks, dks, jumps : ndarray
+        """
         xs, zs = self.samples()
-        g = np.diff(zs) / np.diff(xs)
-        i = np.clip(np.searchsorted(xs, s, side="right") - 1, 0, len(g) - 1)
-        inside = (np.asarray(s) >= xs[0]) & (np.asarray(s) < xs[-1])
-        return np.where(inside, g[i], 0.0)
+        key = ("table", id(xs), id(zs))  # the cache holds xs and zs too, so their ids stay theirs
+        if key not in _CACHE:
+            ks = self._curvature_points()
+            gs = np.diff(zs) / np.diff(xs)
+            jumps = np.diff(np.concatenate([[0.0], gs, [0.0]]))
+            _CACHE[key] = (xs, zs, gs, ks, np.diff(ks) / np.diff(xs), jumps)
+        return _CACHE[key]
+
+    def _curvature_points(self) -> np.ndarray:
+        return np.zeros(len(self.samples()[0]))  # linear between its points: all of z'' is in the kinks
 
     def kinks(self):
-        xs, zs = self.samples()  # linear between its points: every point is a kink
-        g = np.concatenate([[0.0], np.diff(zs) / np.diff(xs), [0.0]])
-        return xs, np.diff(g)
+        table = self.table()  # linear between its points: every point is a kink
+        return table[0], table[5]
 
     def end(self):
         return float(self.samples()[0][-1])
@@ -401,10 +486,8 @@ class RandomProfile(Sampled):
     def samples(self):
         return self._generated()[:2]
 
-    def curvature(self, s):
-        # d^2z/ds^2 from the harmonics themselves (-(2 pi n)^2 times each), on the grid
-        xs, _, k = self._generated()
-        return np.interp(s, xs, k, left=0.0, right=0.0)
+    def _curvature_points(self):
+        return self._generated()[2]  # d^2z/ds^2 from the harmonics themselves (-(2 pi n)^2 times each)
 
     def kinks(self):
         return np.zeros(0), np.zeros(0)  # the surface is the sum of its harmonics: smooth

@@ -9,6 +9,7 @@ see :mod:`asymdyn.vehicle.foh`.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,8 +22,9 @@ from asymdyn.vehicle.assemble import System, wheel_matrices
 from asymdyn.vehicle.comfort import PointComfort
 from asymdyn.vehicle.criteria import Assessment, Reference, with_flights
 from asymdyn.vehicle.excitation import Scenario
-from asymdyn.vehicle.foh import check_time_step, foh_response
+from asymdyn.vehicle.foh import check_time_step, modal_outputs
 from asymdyn.vehicle.model import Vehicle
+from asymdyn.vehicle.outputs import ALL_OUTPUTS, ATTRS, DIMS, output_maps, requested
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,9 +35,10 @@ class Response:
     ----------
     dataset : xarray.Dataset
         Time histories labelled by time and coordinate / support / spring / wheel /
-        point, units in the attributes: ``q, qd, qdd, h, hd, s_support,
-        spring_deflection, spring_force, wheel_load, point_displacement,
-        point_acceleration``.
+        point, units in the attributes: those asked for of ``q, qd, qdd, h, hd, hdd,
+        s_support, spring_deflection, spring_force, wheel_load, point_displacement,
+        point_acceleration`` (``simulate(outputs=...)``; the attribute ``outputs``
+        lists them), and ``static_wheel_load``.
     assessment : Assessment
         Unloading ratios, contact, verdict.
     """
@@ -81,6 +84,7 @@ def simulate(
     reference: Reference | None = None,
     unsprung: bool = True,
     contact: str = "bilateral",
+    outputs: str | Sequence[str] | None = None,
 ) -> Response:
     """Run a vehicle over a scenario: time response, wheel loads, safety verdict.
 
@@ -105,6 +109,11 @@ def simulate(
         (:mod:`asymdyn.vehicle.contact`: a wheel with a mass flies as a body of its own
         and lands inelastically; with ``unsprung=False`` the wheels are massless); the
         result carries each wheel's flights.
+    outputs : "all" or sequence of str, optional
+        The time histories the Dataset records (:data:`~asymdyn.vehicle.outputs.ALL_OUTPUTS`);
+        default :data:`~asymdyn.vehicle.outputs.DEFAULT_OUTPUTS` (coordinates, wheel loads,
+        output points). Each is one matrix product of the modal states per chunk of
+        time, and only those asked for are formed; ``wheel_load`` is always recorded.
 
     Returns
     -------
@@ -121,108 +130,90 @@ def simulate(
     >>> r.assessment.safe, r.wheel_loads.dims
     (True, ('time', 'wheel'))
     """
-    from asymdyn.vehicle.assemble import assemble, point_rows, support_selection, unsprung_matrix
-    from asymdyn.vehicle.criteria import Unloading, assess_wheel_loads
-    from asymdyn.vehicle.excitation import support_accelerations, support_inputs, with_extent
+    from asymdyn.vehicle.assemble import assemble, unsprung_matrix
+    from asymdyn.vehicle.comfort import comfort_figures
+    from asymdyn.vehicle.criteria import LoadTracker, Unloading, assess_tracked
+    from asymdyn.vehicle.excitation import check_coverage, support_motion, with_extent
     from asymdyn.vehicle.static import static_state
 
+    wanted = requested(outputs)
+    if contact not in ("bilateral", "unilateral"):
+        raise InputError("--contact", f"expected 'bilateral' or 'unilateral', got {contact!r}")
     system = assemble(vehicle)
     check_time_step(system, scenario.dt)
     X = np.array([s.at[0] for s in system.supports]) if system.supports else np.zeros(1)
     t = scenario.times(X.min())
     scenario = with_extent(scenario, X.min() - 1.0, scenario.speed * t[-1] + X.max() + 1.0)
-    h, hd, s_sup = support_inputs(scenario, system.supports, t)
-    if not (np.all(np.isfinite(h)) and np.all(np.isfinite(hd))):
-        raise InputError("left", "the profile gives NaN or infinite heights")
-    if contact not in ("bilateral", "unilateral"):
-        raise InputError("--contact", f"expected 'bilateral' or 'unilateral', got {contact!r}")
-    hdd = support_accelerations(scenario, system.supports, t)
+    check_coverage(scenario, system.supports, t)
     st = static_state(vehicle, system)
-    names, Wk, Wc = wheel_matrices(system)
+    names, _, _ = wheel_matrices(system)
     Q0 = np.array([st.wheel_load(w) for w in names])
     static_force = np.array([st.spring_forces[s.name] for s in vehicle.springs])
+    positions = [next(w.at for w in st.wheels if w.name == name) for name in names]
+    points = [(p.body, tuple(p.at)) for p in scenario.output.points]
+    maps = output_maps(system, points, Q0, static_force, unsprung)  # names an unknown body
+    for i, (body, at) in enumerate(points):
+        _check_on_body(vehicle, i, body, at)
+    if points:  # comfort is figured from them
+        wanted = tuple(o for o in ALL_OUTPUTS if o in {*wanted, "point_acceleration"})
+    linear = {name: (maps[name].coef, maps[name].const) for name in wanted if name in maps}
+    accelerations = unsprung or "hdd" in wanted
+
+    def inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        h, hd, hdd = support_motion(scenario, system.supports, t[k0:k1], accelerations)
+        if not (np.all(np.isfinite(h)) and np.all(np.isfinite(hd))):
+            raise InputError("left", "the profile gives NaN or infinite heights")
+        return h, hd, hdd
+
+    tracker = LoadTracker(len(names))
     unilateral = None
     if contact == "unilateral":
         from asymdyn.vehicle.contact import unilateral_response
 
+        h, hd, hdd = inputs(0, len(t))
         # a wheel with a mass flies as a body of its own; without the unsprung term it is massless
         masses = unsprung_matrix(system).sum(axis=1) if unsprung else None
         unilateral = unilateral_response(system, t, h, hd, Q0, static_force, q0, qd0, hdd=hdd, masses=masses)
         r = unilateral.state
+        u = np.hstack([r.q, r.qd, r.qdd, h, hd, hdd])
+        data = {name: u @ G.T + c for name, (G, c) in linear.items()}
+        data["wheel_load"] = unilateral.loads
+        if "spring_force" in data:
+            _, Wk, _ = wheel_matrices(system)
+            flying = ~unilateral.in_contact @ (Wk > 0)
+            data["spring_force"] = np.where(flying, 0.0, data["spring_force"])  # a flying wheel's springs carry nothing
+        tracker.update(0, unilateral.loads)
     else:
-        r = foh_response(system, t, h, hd, q0, qd0)
-
-    v = vehicle
-    Ss = support_selection(system.spring_support, len(system.supports))
-    Sd = support_selection(system.damper_support, len(system.supports))
-    defl = r.q @ system.spring_influence.T - h @ Ss.T
-    defl_rate = r.qd @ system.damper_influence.T - hd @ Sd.T
-    k = np.array([s.k for s in v.springs])
-    spring_force = static_force - k * defl
-    if unilateral is not None:
-        loads = unilateral.loads
-        spring_force = np.where(
-            ~unilateral.in_contact @ (Wk > 0), 0.0, spring_force
-        )  # a flying wheel's springs carry nothing
-    else:
-        loads = Q0 - defl @ Wk.T - defl_rate @ Wc.T
-        if unsprung:
-            loads += hdd @ unsprung_matrix(system).T
-    positions = [next(w.at for w in st.wheels if w.name == name) for name in names]
-
-    points = [(p.body, tuple(p.at)) for p in scenario.output.points]
-    E = point_rows(system, points) if points else np.zeros((0, system.n))
-    for i, (body, at) in enumerate(points):
-        _check_on_body(v, i, body, at)
-    coords = list(system.coordinates)
-    sup_names = [s.name for s in system.supports]
-    spring_names = [s.name for s in v.springs]
-    point_names = [f"{b}@{a[0]:g},{a[1]:g}" for b, a in points]
+        data = modal_outputs(
+            system, t, inputs, linear, q0, qd0, sink=lambda k0, chunk: tracker.update(k0, chunk["wheel_load"])
+        )
+    if "s_support" in wanted:
+        data["s_support"] = scenario.speed * t[:, None] + X[None, :]
+    labels = {
+        "coordinate": list(system.coordinates),
+        "support": [s.name for s in system.supports],
+        "spring": [s.name for s in vehicle.springs],
+        "wheel": names,
+        "point": [f"{b}@{a[0]:g},{a[1]:g}" for b, a in points],
+    }
+    variables: dict[str, tuple] = {name: (("time", DIMS[name]), data[name], ATTRS[name]) for name in wanted}
+    variables["static_wheel_load"] = (("wheel",), Q0, {"units": "N"})
     ds = xr.Dataset(
-        {
-            "q": (
-                ("time", "coordinate"),
-                r.q,
-                {"units": "m or rad", "long_name": "displacement from static equilibrium"},
-            ),
-            "qd": (("time", "coordinate"), r.qd, {"units": "m/s or rad/s"}),
-            "qdd": (("time", "coordinate"), r.qdd, {"units": "m/s^2 or rad/s^2"}),
-            "h": (("time", "support"), h, {"units": "m", "long_name": "support displacement (track)"}),
-            "hd": (("time", "support"), hd, {"units": "m/s"}),
-            "hdd": (("time", "support"), hdd, {"units": "m/s^2", "long_name": "support acceleration"}),
-            "s_support": (("time", "support"), s_sup, {"units": "m", "long_name": "track position"}),
-            "spring_deflection": (
-                ("time", "spring"),
-                defl,
-                {"units": "m", "long_name": "dynamic deflection (negative: compressed)"},
-            ),
-            "spring_force": (
-                ("time", "spring"),
-                spring_force,
-                {"units": "N", "long_name": "total force (positive: compression)"},
-            ),
-            "wheel_load": (("time", "wheel"), loads, {"units": "N", "long_name": "wheel load Q(t)"}),
-            "static_wheel_load": (("wheel",), Q0, {"units": "N"}),
-            "point_displacement": (("time", "point"), r.q @ E.T, {"units": "m"}),
-            "point_acceleration": (("time", "point"), r.qdd @ E.T, {"units": "m/s^2"}),
-        },
+        variables,
         coords={
             "time": ("time", t, {"units": "s"}),
-            "coordinate": coords,
-            "support": sup_names,
-            "spring": spring_names,
-            "wheel": names,
-            "point": point_names,
+            **labels,
             "wheel_x": ("wheel", [p[0] for p in positions], {"units": "m"}),
             "wheel_y": ("wheel", [p[1] for p in positions], {"units": "m"}),
         },
         attrs={
-            "vehicle": v.name,
+            "vehicle": vehicle.name,
             "speed_m_s": scenario.speed,
             "dt_s": scenario.dt,
             "angles": "paper's signs: +phix lowers the left side, +phiy raises the front",
             "unsprung_inertia": int(unsprung),
             "contact": contact,
+            "outputs": " ".join(wanted),
         },
     )
     if unilateral is not None:
@@ -232,13 +223,11 @@ def simulate(
             {"units": "m", "long_name": "lift of the wheel above its rail"},
         )
     criterion = Unloading(limit=UNLOADING_LIMIT if limit is None else limit, reference=reference or Q0_REFERENCE)
-    assessment = assess_wheel_loads(t, loads, Q0, names, positions, scenario.speed, criterion)
+    assessment = assess_tracked(t, tracker, Q0, names, positions, scenario.speed, criterion)
     if unilateral is not None:
         assessment = with_flights(assessment, unilateral.flights, scenario.speed)
     ds.attrs["valid_until_s"] = -1.0 if assessment.valid_until_s is None else assessment.valid_until_s
-    from asymdyn.vehicle.comfort import comfort_figures
-
-    comfort = comfort_figures(point_names, ds.point_acceleration.values, scenario.dt)
+    comfort = comfort_figures(labels["point"], data["point_acceleration"], scenario.dt) if points else ()
     return Response(system, scenario, ds, assessment, comfort)
 
 

@@ -49,7 +49,7 @@ def test_unilateral_contact_against_solve_ivp_with_events():
             "left": {"shape": "cosine-bump", "start": 3.0, "length": 0.8, "height": 0.07},
         }
     )
-    r = simulate(v, sc, contact="unilateral")
+    r = simulate(v, sc, contact="unilateral", outputs="all")
     ds, a = r.dataset, r.assessment
     t = ds.time.values
     H = ds.h.values  # (N, 3): the supports in the order of the wheels W0, W1, W2
@@ -144,7 +144,7 @@ def test_wheels_with_mass_fly_and_land_against_solve_ivp_with_events():
             "left": {"shape": "cosine-bump", "start": 3.0, "length": 0.8, "height": 0.03},
         }
     )
-    r = simulate(v, sc, contact="unilateral")
+    r = simulate(v, sc, contact="unilateral", outputs="all")
     ds, a = r.dataset, r.assessment
     t = ds.time.values
     H, HD, HDD = ds.h.values, ds.hd.values, ds.hdd.values

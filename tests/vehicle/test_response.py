@@ -92,7 +92,7 @@ def test_single_dof_ramp_closed_form():
 
 def test_each_wheel_meets_the_bump_at_its_own_time(coach):
     sc = scenario_from_dict({**BUMP, "right": {"shape": "flat"}})
-    r = simulate(coach, sc)
+    r = simulate(coach, sc, outputs=["h"])
     ds = r.dataset
     for j, name in enumerate(ds.wheel.values):
         if ds.wheel_y.values[j] < 0:
@@ -107,7 +107,7 @@ def test_wheel_loads_balance_body_inertia_and_return_to_static(asym):
     """Newton for the whole vehicle: sum of (Q - Q0) = sum of m w'' over the bodies plus
     sum of m_w h'' over the wheelsets that follow the rail; without them, the bodies alone."""
     sc = scenario_from_dict({**BUMP, "duration": 6.0})
-    ds = simulate(asym, sc).dataset
+    ds = simulate(asym, sc, outputs="all").dataset
     dyn = (ds.wheel_load - ds.static_wheel_load).sum("wheel").values
     inertia = sum(b.mass * ds.qdd.sel(coordinate=f"{b.name}.w").values for b in asym.bodies)
     unsprung = sum(w.mass * ds.hdd.sel(support=w.name).values for w in asym.wheels)
@@ -201,7 +201,7 @@ def test_profile_files(tmp_path, asym):
     z = 0.004 * np.sin(2 * np.pi * s / 17.0)
     np.savetxt(tmp_path / "left.csv", np.column_stack([s, z]), delimiter=",", header="s,z", comments="")
     sc = scenario_from_dict({**BUMP, "left": {"shape": "file", "path": "left.csv"}}, base=tmp_path)
-    r = simulate(asym, sc)
+    r = simulate(asym, sc, outputs=["h"])
     h = r.dataset.h.sel(support="1L").values
     np.testing.assert_allclose(h, np.interp(30.0 * r.dataset.time.values + 10.78, s, z), rtol=1e-12)
     short = scenario_from_dict({**BUMP, "duration": 6.0, "left": {"shape": "file", "path": "left.csv"}}, base=tmp_path)
@@ -252,3 +252,41 @@ def test_one_wheel_on_a_harmonic_profile_against_the_closed_form():
     np.testing.assert_allclose(
         Q - bare.sel(wheel="W").values, -m_w * w**2 * (a0 * np.exp(1j * w * t)).imag, rtol=0, atol=1e-9 * m_w * w**2 * A
     )
+
+
+def test_outputs_are_formed_only_when_asked_and_equal_the_full_set(asym):
+    sc = scenario_from_dict(BUMP)
+    full = simulate(asym, sc, outputs="all").dataset
+    few = simulate(asym, sc, outputs=["spring_force"]).dataset
+    assert set(few.data_vars) == {"spring_force", "wheel_load", "static_wheel_load"}
+    np.testing.assert_array_equal(few.spring_force.values, full.spring_force.values)
+    # the composed maps against the outputs' definitions, written out from q and h
+    s = assemble(asym)
+    from asymdyn.vehicle.assemble import support_selection
+
+    defl = full.q.values @ s.spring_influence.T - full.h.values @ support_selection(s.spring_support, 8).T
+    np.testing.assert_allclose(full.spring_deflection.values, defl, rtol=0, atol=1e-12 * np.abs(defl).max())
+    k = np.array([sp.k for sp in asym.springs])
+    np.testing.assert_allclose(full.spring_force.values - full.spring_force.values[0], -k * (defl - defl[0]), atol=1e-6)
+    from asymdyn.errors import InputError
+
+    with pytest.raises(InputError, match="outputs"):
+        simulate(asym, sc, outputs=["wheel_loads"])
+
+
+def test_sampled_profiles_match_a_search_on_uneven_points():
+    """The compiled walk gives searchsorted's interval whatever the spacing and order."""
+    from asymdyn.vehicle.profiles import FileProfile
+
+    rng = np.random.default_rng(4)
+    xs = np.cumsum(rng.uniform(0.05, 0.6, 400))
+    zs = rng.normal(0, 1e-3, 400)
+    prof = FileProfile(shape="file", path="unused.csv")
+    object.__setattr__(prof, "samples", lambda: (xs, zs))
+    s = np.concatenate([np.linspace(xs[0] - 5, xs[-1] + 5, 3001), rng.uniform(xs[0] - 5, xs[-1] + 5, 500), xs])
+    z, g, c = prof.values(s)
+    i = np.clip(np.searchsorted(xs, s, side="right") - 1, 0, len(xs) - 2)
+    slope = np.diff(zs) / np.diff(xs)
+    np.testing.assert_allclose(z, np.interp(s, xs, zs), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(g, np.where((s >= xs[0]) & (s < xs[-1]), slope[i], 0.0))
+    assert not c.any()
