@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
+
 # FMA contraction and reassociation only: NaN and inf keep their meaning
 FASTMATH = {"contract", "reassoc", "nsz", "arcp"}
 
@@ -115,12 +117,13 @@ def _profile_kernel():
         P = xs.shape[0]
         L, C = z.shape
         x0, x1 = xs[0], xs[P - 1]
-        for j in range(C):
-            if w[j] == 0.0:
-                continue
-            i = 0
-            for k in range(L):
+        idx = np.zeros(C, dtype=np.int64)
+        for k in range(L):  # row by row: the outputs are written in their memory order
+            for j in range(C):
+                if w[j] == 0.0:
+                    continue
                 s = v * t[k] + X[j]
+                i = idx[j]
                 steps = 0
                 while i < P - 2 and xs[i + 1] <= s and steps < 16:
                     i += 1
@@ -137,6 +140,7 @@ def _profile_kernel():
                         else:
                             hi = mid
                     i = min(lo, P - 2)
+                idx[j] = i
                 if s < x0:
                     z[k, j] += w[j] * zs[0]
                 elif s >= x1:
