@@ -176,13 +176,19 @@ def modal_outputs(
     rec = ModalRecursion(system, dt, h0[0], q0, qd0)
     m2 = 2 * rec.m
     T = rec.state_map()
-    P = np.zeros((3 * n + 3 * ns, m2 + 3 * ns))  # (q, q', q'', h, h', h'') from (Re z, Im z, h, h', h'')
-    P[: 3 * n] = T
-    P[3 * n :, m2:] = np.eye(3 * ns)
+    width = m2 + 3 * ns + 1  # (Re z, Im z, h, h', h'', 1): the constant rides in the product
+    P = np.zeros((3 * n + 3 * ns, width))  # (q, q', q'', h, h', h'') from the engine's state
+    P[: 3 * n, : m2 + 3 * ns] = T
+    P[3 * n :, m2 : m2 + 3 * ns] = np.eye(3 * ns)
     # each output's map on the engine's state, transposed and contiguous: BLAS with out=
-    GT = {name: (np.ascontiguousarray((G @ P).T), np.asarray(c, dtype=float)) for name, (G, c) in maps.items()}
-    out = {name: np.empty((N, G.shape[1])) for name, (G, _) in GT.items()} if store else {}
-    S = np.empty((min(RESPONSE_CHUNK, N), m2 + 3 * ns))
+    GT = {}
+    for name, (G, c) in maps.items():
+        full = G @ P
+        full[:, -1] = c
+        GT[name] = np.ascontiguousarray(full.T)
+    out = {name: np.empty((N, G.shape[1])) for name, G in GT.items()} if store else {}
+    S = np.empty((min(RESPONSE_CHUNK, N), width))
+    S[:, -1] = 1.0
     for k0 in range(0, N, RESPONSE_CHUNK):  # chunks of time, not time steps: each pass is vectorised
         k1 = min(k0 + RESPONSE_CHUNK, N)
         hc, hdc, hddc = (h0, hd0, hdd0) if k0 == 0 else inputs(k0, k1)
@@ -190,14 +196,11 @@ def modal_outputs(
         rec.run(hc, Sc[:, :m2])
         Sc[:, m2 : m2 + ns] = hc
         Sc[:, m2 + ns : m2 + 2 * ns] = hdc
-        Sc[:, m2 + 2 * ns :] = hddc
+        Sc[:, m2 + 2 * ns : m2 + 3 * ns] = hddc
         chunk = {}
-        for name, (G, c) in GT.items():
+        for name, G in GT.items():
             y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
-            np.matmul(Sc, G, out=y)
-            if np.any(c):
-                y += c
-            chunk[name] = y
+            chunk[name] = np.matmul(Sc, G, out=y)
         if sink is not None:
             sink(k0, chunk)
     return out
