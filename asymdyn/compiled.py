@@ -154,3 +154,125 @@ def _profile_kernel():
                     c[k, j] += wc[j] * (ks[i] + d * dks[i])
 
     return kernel
+
+
+def carrier_rates(consts: tuple, y, phi, phid, phidd, out) -> None:
+    """The carrier's state derivative with every flywheel programmed (seed 001 eq. 8).
+
+    The same equations as :func:`asymdyn.carrier.forward.accelerations` -- K1, M1, I, J
+    and F1 (weights, buoyancy, mounts) at the state, solved for V' -- fused into one
+    compiled pass over the flywheels: at one state the arithmetic is a few thousand
+    multiplications on 6 x 6 matrices, and in NumPy its cost would be the calls.
+
+    Parameters
+    ----------
+    consts : tuple
+        :func:`asymdyn.carrier.forward.compiled_constants` of the assembled carrier.
+    y : ndarray (13,)
+        Position (E0), quaternion (x, y, z, w), V = (v, omega) in E1.
+    phi, phid, phidd : ndarray (m,)
+        The flywheels' angles, rates, accelerations.
+    out : ndarray (13,)
+        Receives (position', quaternion', V').
+    """
+    _carrier_kernel()(*consts, y, phi, phid, phidd, out)
+
+
+@functools.cache
+def _carrier_kernel():
+    import numba
+
+    @numba.njit(cache=True, nogil=True, fastmath=FASTMATH)
+    def kernel(K0, fw_axis, fw_origin, fw_theta, comm, ThF, E1ThF, fw_mass, fw_cog, fixed_mass, fixed_moment,
+               gravity, buoyancy, buoyancy_center, mounts_at, mounts_k, mounts_c, y, phi, phid, phidd, out):  # fmt: skip # pragma: no cover - compiled
+        m = fw_mass.shape[0]
+        # orientation of E1 in E0 from the (normalised) quaternion
+        qn = np.sqrt(y[3] ** 2 + y[4] ** 2 + y[5] ** 2 + y[6] ** 2)
+        x, yq, z, w = y[3] / qn, y[4] / qn, y[5] / qn, y[6] / qn
+        C1 = np.empty((3, 3))
+        C1[0, 0], C1[0, 1], C1[0, 2] = 1 - 2 * (yq * yq + z * z), 2 * (x * yq - z * w), 2 * (x * z + yq * w)
+        C1[1, 0], C1[1, 1], C1[1, 2] = 2 * (x * yq + z * w), 1 - 2 * (x * x + z * z), 2 * (yq * z - x * w)
+        C1[2, 0], C1[2, 1], C1[2, 2] = 2 * (x * z - yq * w), 2 * (yq * z + x * w), 1 - 2 * (x * x + yq * yq)
+        V = y[7:13]
+        K1 = K0.copy()
+        MV = np.zeros(6)  # K1* V, then Phi K1 V added
+        Jphi = np.zeros(6)  # sum (I_s phi'' + L_s [<e1>] Theta_s f_s phi'^2)
+        Iphi = np.zeros(6)  # sum I_s phi' (for Phi J)
+        g1 = C1.T @ gravity
+        f = np.zeros(3)
+        n = np.zeros(3)
+        total = fixed_mass
+        # the fixed masses' moment: (sum m c) x g1
+        n[0] = fixed_moment[1] * g1[2] - fixed_moment[2] * g1[1]
+        n[1] = fixed_moment[2] * g1[0] - fixed_moment[0] * g1[2]
+        n[2] = fixed_moment[0] * g1[1] - fixed_moment[1] * g1[0]
+        L = np.zeros((6, 6))
+        for s in range(m):
+            c, sn = np.cos(phi[s]), np.sin(phi[s])
+            A = fw_axis[s]
+            Cs = np.empty((3, 3))  # A @ C_1(phi)
+            for i in range(3):
+                Cs[i, 0] = A[i, 0]
+                Cs[i, 1] = A[i, 1] * c + A[i, 2] * sn
+                Cs[i, 2] = -A[i, 1] * sn + A[i, 2] * c
+            o = fw_origin[s]
+            L[:3, :3] = Cs
+            L[3:, 3:] = Cs
+            for j in range(3):  # <o> Cs
+                L[3, j] = o[1] * Cs[2, j] - o[2] * Cs[1, j]
+                L[4, j] = o[2] * Cs[0, j] - o[0] * Cs[2, j]
+                L[5, j] = o[0] * Cs[1, j] - o[1] * Cs[0, j]
+            LT = L.T
+            K1 += L @ fw_theta[s] @ LT
+            Vs = LT @ V
+            MV += phid[s] * (L @ (comm[s] @ Vs))
+            Is = L @ ThF[s]
+            Jphi += Is * phidd[s] + (L @ E1ThF[s]) * (phid[s] * phid[s])
+            Iphi += Is * phid[s]
+            # the flywheel's weight about O1
+            cog = o + Cs @ fw_cog[s]
+            mg = fw_mass[s] * g1
+            n[0] += cog[1] * mg[2] - cog[2] * mg[1]
+            n[1] += cog[2] * mg[0] - cog[0] * mg[2]
+            n[2] += cog[0] * mg[1] - cog[1] * mg[0]
+            total += fw_mass[s]
+        f += total * g1
+        if buoyancy != 0.0:
+            fb = -buoyancy * g1
+            f += fb
+            n[0] += buoyancy_center[1] * fb[2] - buoyancy_center[2] * fb[1]
+            n[1] += buoyancy_center[2] * fb[0] - buoyancy_center[0] * fb[2]
+            n[2] += buoyancy_center[0] * fb[1] - buoyancy_center[1] * fb[0]
+        v, om = V[:3], V[3:]
+        for j in range(mounts_at.shape[0]):
+            a = mounts_at[j]
+            wa = np.array([om[1] * a[2] - om[2] * a[1], om[2] * a[0] - om[0] * a[2], om[0] * a[1] - om[1] * a[0]])
+            moved = y[:3] + C1 @ a - a
+            vel = C1 @ (v + wa)
+            f0 = -mounts_k[j] * moved - mounts_c[j] * vel
+            f1 = C1.T @ f0
+            f += f1
+            n[0] += a[1] * f1[2] - a[2] * f1[1]
+            n[1] += a[2] * f1[0] - a[0] * f1[2]
+            n[2] += a[0] * f1[1] - a[1] * f1[0]
+        # Phi applied to a force screw (p, l): (omega x p, v x p + omega x l)
+        Z = K1 @ V + Iphi  # the momentum screw about O1: M1 V + J phi' = Phi Z + K1* V + ...
+        PZ = np.empty(6)
+        PZ[0] = om[1] * Z[2] - om[2] * Z[1]
+        PZ[1] = om[2] * Z[0] - om[0] * Z[2]
+        PZ[2] = om[0] * Z[1] - om[1] * Z[0]
+        PZ[3] = v[1] * Z[2] - v[2] * Z[1] + om[1] * Z[5] - om[2] * Z[4]
+        PZ[4] = v[2] * Z[0] - v[0] * Z[2] + om[2] * Z[3] - om[0] * Z[5]
+        PZ[5] = v[0] * Z[1] - v[1] * Z[0] + om[0] * Z[4] - om[1] * Z[3]
+        rhs = np.empty(6)
+        rhs[:3] = f
+        rhs[3:] = n
+        rhs -= PZ + MV + Jphi
+        out[:3] = C1 @ v
+        out[3] = 0.5 * (w * om[0] + yq * om[2] - z * om[1]) * qn
+        out[4] = 0.5 * (w * om[1] + z * om[0] - x * om[2]) * qn
+        out[5] = 0.5 * (w * om[2] + x * om[1] - yq * om[0]) * qn
+        out[6] = -0.5 * (x * om[0] + yq * om[1] + z * om[2]) * qn
+        out[7:] = np.linalg.solve(K1, rhs)
+
+    return kernel

@@ -17,7 +17,7 @@ import pinocchio as pin
 from scipy.integrate import solve_ivp
 
 from asymdyn.carrier.equations import assemble
-from asymdyn.carrier.forward import accelerations, quat_rate, quat_to_matrix, simulate
+from asymdyn.carrier.forward import programmed_rhs, quat_rate, quat_to_matrix, simulate
 from asymdyn.carrier.model import load_carrier
 from asymdyn.carrier.programme import Programme
 
@@ -36,9 +36,8 @@ def main() -> None:
     prog = Programme(system)
     y0 = np.concatenate([system.initial.position, [0, 0, 0, 1.0], system.initial.velocity])
 
-    def rhs_ours(t, y):
-        C1, eq, phi, phid, phidd, Vd = accelerations(asm, prog, t, y)
-        return np.concatenate([C1 @ y[7:10], quat_rate(y[3:7], y[10:13]), Vd])
+    rhs_ours = programmed_rhs(asm, prog)  # what simulate integrates when every flywheel is programmed
+    rhs_ours(0.0, y0)  # compiled (or loaded from the cache) before the clock starts
 
     model = pinocchio_model(system)
     data = model.createData()
@@ -66,7 +65,7 @@ def main() -> None:
     print(
         f"  Pinocchio: {t_p:6.3f} s, {n_p} right-hand sides ({n_p / t_p:8,.0f}/s), {s_p - 1} steps ({(s_p - 1) / t_p:7,.0f} steps/s)"
     )
-    print(f"  ratio (Pinocchio time / asymdyn time): {t_p / t_a:.2f}")
+    print(f"  ratio (Pinocchio time / asymdyn time): {t_p / t_a:.2f}   (goal >= 1.5)")
     print(f"  max |state difference| at the end: {np.abs(y_a - y_p).max():.1e}")
     t0 = time.perf_counter()
     simulate(system, args.duration, 1e-3)

@@ -9,6 +9,7 @@ can stop a run; angles are reported in the file's sequence afterwards. Integrati
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,7 @@ from asymdyn.carrier.equations import (
 )
 from asymdyn.carrier.model import Carrier
 from asymdyn.carrier.programme import Programme
+from asymdyn.compiled import carrier_rates
 from asymdyn.defaults import CARRIER_ATOL, CARRIER_RTOL
 from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
@@ -213,6 +215,76 @@ def accelerations(asm, prog, t, y):
     return C1, eq, phi, phid, phidd, sol[..., :6]
 
 
+def compiled_constants(asm: CarrierSystem) -> tuple:
+    """What the compiled right-hand side (:func:`asymdyn.compiled.carrier_rates`) needs.
+
+    Parameters
+    ----------
+    asm : CarrierSystem
+
+    Returns
+    -------
+    tuple of ndarray and float
+    """
+    Th = asm.fw_theta
+    ThF = Th @ F_SPIN
+    return (
+        asm.Theta_fixed + asm.Lambda,
+        asm.fw_axis,
+        asm.fw_origin,
+        Th,
+        E1_BLOCK @ Th - Th @ E1_BLOCK,
+        ThF,
+        ThF @ E1_BLOCK.T,
+        asm.fw_mass,
+        asm.fw_cog,
+        float(asm.fixed_masses.sum()),
+        asm.fixed_masses @ asm.fixed_cogs,
+        asm.gravity,
+        float(asm.buoyancy),
+        asm.buoyancy_center.astype(float),
+        asm.mounts_at,
+        asm.mounts_k,
+        asm.mounts_c,
+    )
+
+
+def programmed_rhs(asm: CarrierSystem, prog: Programme) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The state derivative ``y' = f(t, y)`` when every flywheel is programmed, compiled.
+
+    The same equations as :func:`accelerations` in one compiled pass
+    (:func:`asymdyn.compiled.carrier_rates`); the state is (position, quaternion, V).
+
+    Parameters
+    ----------
+    asm : CarrierSystem
+    prog : Programme
+        With no free flywheel.
+
+    Returns
+    -------
+    callable (t, y) -> ndarray (13,)
+
+    Examples
+    --------
+    >>> from asymdyn.carrier import carrier_from_dict
+    >>> from asymdyn.carrier.equations import assemble
+    >>> c = carrier_from_dict({"carrier": {"mass": 2, "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}})
+    >>> f = programmed_rhs(assemble(c), Programme(c))
+    >>> f(0.0, np.array([0, 0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 0, 0]))[7:10].round(5).tolist()   # falling
+    [0.0, 0.0, -9.80665]
+    """
+    consts = compiled_constants(asm)
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        phi, phid, phidd = prog(t)
+        out = np.empty(13)
+        carrier_rates(consts, y, phi, phid, phidd, out)
+        return out
+
+    return rhs
+
+
 def simulate(
     system: Carrier,
     duration: float,
@@ -278,6 +350,9 @@ def simulate(
     def rhs(t, y):
         C1, eq, phi, phid, phidd, Vd = accelerations(asm, prog, t, y)
         return np.concatenate([C1 @ y[7:10], quat_rate(y[3:7], y[10:13]), Vd, phid[free], phidd[free]])
+
+    if not nf:  # every flywheel programmed: the compiled right-hand side
+        rhs = programmed_rhs(asm, prog)
 
     t_eval = np.arange(int(round(duration / dt)) + 1) * dt
     sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, method="DOP853", rtol=rtol, atol=atol)

@@ -74,6 +74,48 @@ def test_accelerations_equal_pinocchio(angles, seed):
     np.testing.assert_allclose(ours, ref, rtol=1e-11, atol=1e-11 * np.abs(ref).max())
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+def test_compiled_right_hand_side_equals_pinocchio_and_the_numpy_equations(seed):
+    """The fused compiled pass (every flywheel programmed) against Pinocchio on the free
+    flyer, and against the NumPy equations with what Pinocchio's model lacks: mounts,
+    buoyancy and added masses."""
+    from asymdyn.carrier.forward import accelerations, programmed_rhs, quat_rate
+    from asymdyn.carrier.programme import Programme
+
+    rng = np.random.default_rng(seed)
+    s = _random_system(rng, "ship")
+    phi, phid, phidd = rng.normal(size=4), 80 * rng.normal(size=4), 20 * rng.normal(size=4)
+    pos, V = rng.normal(size=3), rng.normal(size=6)
+    quat = Rotation.from_euler("xyz", rng.normal(size=3)).as_quat()
+    y = np.concatenate([pos, quat, V])
+    asm = assemble(s)
+    prog = Programme(s, [lambda t, i=i: (phi[i], phid[i], phidd[i]) for i in range(4)])
+    ours = programmed_rhs(asm, prog)(0.0, y)
+    ref = _pinocchio_acceleration(s, pos, Rotation.from_quat(quat).as_matrix(), V, phi, phid, phidd)
+    np.testing.assert_allclose(ours[7:], ref, rtol=1e-11, atol=1e-11 * np.abs(ref).max())
+    wet = s.model_copy(
+        update={
+            "fluid": carrier_from_dict(
+                {
+                    "carrier": {"mass": 1, "inertia": np.eye(3).tolist()},
+                    "fluid": {"shape": "spheroid", "semi_axes": [2, 1, 1], "center": [0.1, 0, 0]},
+                }
+            ).fluid,
+            "mounts": carrier_from_dict(
+                {
+                    "carrier": {"mass": 1, "inertia": np.eye(3).tolist()},
+                    "mounts": [{"at": [1, 0.5, 0], "k": [1e5, 2e5, 3e5], "c": [10, 20, 30]}],
+                }
+            ).mounts,
+        }
+    )
+    asm = assemble(wet)
+    prog = Programme(wet, [lambda t, i=i: (phi[i], phid[i], phidd[i]) for i in range(4)])
+    C1, _, _, _, _, Vd = accelerations(asm, prog, 0.0, y)
+    ref = np.concatenate([C1 @ V[:3], quat_rate(quat, V[3:]), Vd])
+    np.testing.assert_allclose(programmed_rhs(asm, prog)(0.0, y), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
 def test_generalized_form_equals_quasi_velocity_form():
     rng = np.random.default_rng(4)
     s = _random_system(rng, "aircraft")
