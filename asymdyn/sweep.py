@@ -229,33 +229,56 @@ def _client(workers, scheduler):
     from distributed import Client, LocalCluster
 
     if scheduler:
+        _probe_scheduler(scheduler)
         import copy
 
         import dask
 
         before = copy.deepcopy(dask.config.config)  # a failed Client leaves its scheduler setting behind
         try:
-            # the read timeout too: a server that accepts TCP and stays silent must not hang the handshake
-            with dask.config.set({"distributed.comm.timeouts.connect": "5s", "distributed.comm.timeouts.tcp": "5s"}):
+            with dask.config.set({"distributed.comm.timeouts.connect": "5s"}):
                 return Client(scheduler, timeout="5s"), None
-        except (OSError, TimeoutError, ValueError, TypeError) as exc:  # unreachable, or not an address
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:  # went away since the probe
             dask.config.config.clear()
             dask.config.config.update(before)
             raise InputError(
                 "--scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc.__class__.__name__})"
             ) from None
-        except Exception as exc:  # noqa: BLE001  something answers, but not Dask's protocol (garbage frame sizes)
-            dask.config.config.clear()
-            dask.config.config.update(before)
-            raise InputError(
-                "--scheduler",
-                f"cannot reach a Dask scheduler at {scheduler!r}: nothing answered as one within 5 s "
-                f"({exc.__class__.__name__})",
-            ) from None
     if workers < 1:
         raise InputError("--workers", f"must be >= 1, got {workers}")
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
     return Client(cluster), cluster
+
+
+def _probe_scheduler(address: str, timeout: float = 5.0) -> None:
+    """Ask `address` who it is (Dask's ``identity`` call) with a hard time limit, before a
+    Client is made: a server that accepts TCP and stays silent would hang the Client's
+    handshake for ever, and one that speaks another protocol can crash it (a garbage frame
+    size read as a 3 EiB allocation). The probe runs in a thread of its own, on its own
+    event loop, so it works under a running loop (a notebook) too."""
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+    from concurrent.futures import TimeoutError as Late
+
+    from distributed.core import rpc
+
+    async def ask():
+        async with rpc(address, timeout=timeout) as r:
+            return await asyncio.wait_for(r.identity(), timeout)
+
+    pool = ThreadPoolExecutor(max_workers=1)
+    try:
+        who = pool.submit(asyncio.run, ask()).result(timeout=timeout + 1)
+        ok = isinstance(who, dict) and who.get("type") == "Scheduler"
+        reason = "" if ok else f"it answered as {who.get('type') if isinstance(who, dict) else type(who).__name__}"
+    except (Late, asyncio.TimeoutError):
+        ok, reason = False, f"nothing answered as one within {timeout:g} s"
+    except Exception as exc:  # noqa: BLE001  unreachable, not an address, or not Dask's protocol
+        ok, reason = False, f"nothing answered as one within {timeout:g} s ({exc.__class__.__name__})"
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+    if not ok:
+        raise InputError("--scheduler", f"cannot reach a Dask scheduler at {address!r}: {reason}")
 
 
 class _Progress:

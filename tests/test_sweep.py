@@ -78,6 +78,18 @@ def test_dask_local_cluster_equals_serial(space):
     np.testing.assert_array_equal(serial.worst_wheel, dask.worst_wheel)
 
 
+def test_a_running_scheduler_is_reached_by_its_address(space):
+    """--scheduler against a real Dask scheduler (a local cluster's address): the same
+    results as in one process."""
+    from distributed import LocalCluster
+
+    values = map_grid((-0.3, 0.3), (0.5, 2.0), 3)
+    serial = run_sweep(space, PATHS, values, chunk=5, progress=False)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        remote = run_sweep(space, PATHS, values, chunk=5, scheduler=cluster.scheduler_address, progress=False)
+    np.testing.assert_array_equal(serial.worst_ratio, remote.worst_ratio)
+
+
 def test_unreachable_scheduler_is_a_clear_error(space):
     t0 = time.perf_counter()
     with pytest.raises(InputError, match="cannot reach a Dask scheduler"):
