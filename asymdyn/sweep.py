@@ -258,7 +258,6 @@ def _probe_scheduler(address: str, timeout: float = 5.0) -> None:
     event loop, so it works under a running loop (a notebook) too."""
     import asyncio
     from concurrent.futures import ThreadPoolExecutor
-    from concurrent.futures import TimeoutError as Late
 
     from distributed.core import rpc
 
@@ -271,7 +270,7 @@ def _probe_scheduler(address: str, timeout: float = 5.0) -> None:
         who = pool.submit(asyncio.run, ask()).result(timeout=timeout + 1)
         ok = isinstance(who, dict) and who.get("type") == "Scheduler"
         reason = "" if ok else f"it answered as {who.get('type') if isinstance(who, dict) else type(who).__name__}"
-    except (Late, asyncio.TimeoutError):
+    except TimeoutError:  # concurrent.futures' and asyncio's are the builtin one
         ok, reason = False, f"nothing answered as one within {timeout:g} s"
     except Exception as exc:  # noqa: BLE001  unreachable, not an address, or not Dask's protocol
         ok, reason = False, f"nothing answered as one within {timeout:g} s ({exc.__class__.__name__})"
