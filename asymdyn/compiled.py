@@ -276,3 +276,55 @@ def _carrier_kernel():
         out[7:] = np.linalg.solve(K1, rhs)
 
     return kernel
+
+
+def modal_scan(E, b_now, b_prev, rr, ri, first, out) -> None:
+    """The exact first-order-hold recursion of many variants' modes over a window.
+
+    ``z[0] = first``, ``z[k] = E z[k-1] + b_now r[k] + b_prev r[k-1]`` with
+    ``r = rr + i ri``, time-major, written as (Re z, Im z).
+
+    Parameters
+    ----------
+    E, b_now, b_prev, first : ndarray (B, m) complex
+    rr, ri : ndarray (B, L, m)
+        Modal inputs, real and imaginary parts.
+    out : ndarray (B, L, 2 m)
+        Receives (Re z, Im z) at each sample.
+
+    Examples
+    --------
+    >>> one = np.ones((1, 1), complex)
+    >>> out = np.empty((1, 3, 2))
+    >>> modal_scan(0.5 * one, 0 * one, 0 * one, np.zeros((1, 3, 1)), np.zeros((1, 3, 1)), one, out)
+    >>> out[0, :, 0].tolist()
+    [1.0, 0.5, 0.25]
+    """
+    _scan_kernel()(E, b_now, b_prev, rr, ri, first, out)
+
+
+@functools.cache
+def _scan_kernel():
+    import numba
+
+    @numba.njit(cache=True, nogil=True, fastmath=FASTMATH)
+    def kernel(E, b_now, b_prev, rr, ri, first, out):  # pragma: no cover - compiled
+        B, L, m = rr.shape
+        for b in range(B):
+            er, ei = E[b].real.copy(), E[b].imag.copy()
+            nr, ni = b_now[b].real.copy(), b_now[b].imag.copy()
+            pr, pi = b_prev[b].real.copy(), b_prev[b].imag.copy()
+            zr, zi = first[b].real.copy(), first[b].imag.copy()
+            out[b, 0, :m] = zr
+            out[b, 0, m:] = zi
+            for k in range(1, L):  # the modes' chains are independent: the inner loop overlaps them
+                for i in range(m):
+                    a, c = rr[b, k, i], ri[b, k, i]
+                    a0, c0 = rr[b, k - 1, i], ri[b, k - 1, i]
+                    x = er[i] * zr[i] - ei[i] * zi[i] + nr[i] * a - ni[i] * c + pr[i] * a0 - pi[i] * c0
+                    y = er[i] * zi[i] + ei[i] * zr[i] + nr[i] * c + ni[i] * a + pr[i] * c0 + pi[i] * a0
+                    zr[i], zi[i] = x, y
+                    out[b, k, i] = x
+                    out[b, k, m + i] = y
+
+    return kernel

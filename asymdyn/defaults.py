@@ -31,7 +31,7 @@ RUN_OUT_M = 50.0
 RESPONSE_CHUNK = 8192
 
 #: Variants per vectorised pass of the batched engine (small temporaries again).
-BATCH_SUB = 8
+BATCH_SUB = 32
 
 #: Variants per stored chunk (Parquet part) of a sweep: what an interruption can lose.
 SWEEP_CHUNK = 64

@@ -61,9 +61,10 @@ def fingerprint(space: ParameterSpace, paths, values: np.ndarray, criterion: Cri
 
 
 def _evaluate_chunk(vehicle, scenario, unsprung, contact, paths, values, criterion):
-    """Worker entry point (top level, so that processes can import it)."""
+    """Worker entry point (top level, so that processes can import it); one thread, as
+    the cluster has a worker per core."""
     space = ParameterSpace(vehicle, scenario, unsprung, contact)
-    return evaluate(space, paths, values, criterion=criterion).columns()
+    return evaluate(space, paths, values, criterion=criterion, threads=1).columns()
 
 
 def _schema_table(ids: np.ndarray, cols: dict, meta: dict) -> pa.Table:

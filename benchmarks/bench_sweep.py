@@ -61,8 +61,9 @@ def main() -> None:
     values = map_grid((-0.4, 0.4), (0.5, 2.0), g)
     N = len(values)
 
+    run_sweep(space, PATHS, values[:64], progress=False)  # loads the compiled kernels, touches the memory
     t0 = time.perf_counter()
-    serial = run_sweep(space, PATHS, values, progress=False)
+    serial = run_sweep(space, PATHS, values, progress=False)  # one process, a thread per core
     t_serial = time.perf_counter() - t0
 
     from distributed import LocalCluster
@@ -92,7 +93,7 @@ def main() -> None:
     dyn = ex.min_load - ex.static_load
     err = np.abs(mins - dyn).max() / np.abs(dyn).max()
     print(f"9-DOF damped coach, bump at 120 km/h, {len(t)} samples per variant, {N} variants")
-    print(f"  asymdyn batched, 1 process:        {N / t_serial:10,.0f} variants/s")
+    print(f"  asymdyn batched, 1 process:        {N / t_serial:10,.0f} variants/s   (goal >= 3,000 on 2 cores)")
     print(
         f"  asymdyn, Dask 2 workers (steady):  {N / t_dask:10,.0f} variants/s   (cluster start {t_start:.1f} s,"
         f" identical results: {same})"

@@ -18,6 +18,8 @@ Variants are evaluated in batches (:mod:`asymdyn.vehicle.batch`).
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -256,7 +258,14 @@ class VariantTable:
         return (self.invalid != "") | ~is_safe(self.worst_ratio, limit, self.contact_lost)
 
 
-def evaluate(space: ParameterSpace, paths, values, progress=None, criterion: Criterion | None = None) -> VariantTable:
+def evaluate(
+    space: ParameterSpace,
+    paths,
+    values,
+    progress=None,
+    criterion: Criterion | None = None,
+    threads: int | None = None,
+) -> VariantTable:
     """Worst figure of the criterion, worst wheel, its minimum load and contact of each variant.
 
     Parameters
@@ -268,12 +277,16 @@ def evaluate(space: ParameterSpace, paths, values, progress=None, criterion: Cri
         Called with the number of variants just finished.
     criterion : Criterion, optional
         Default :class:`~asymdyn.vehicle.criteria.Unloading` (dQ/Q0, the default Q0 reference).
+    threads : int, optional
+        Threads the passes run on (default: the cores this process may use; a Dask
+        worker passes 1).
 
     Returns
     -------
     VariantTable
     """
     criterion = criterion or Unloading()
+    threads = threads or len(os.sched_getaffinity(0))
     paths = tuple(paths)
     for p in paths:
         space.check(p)
@@ -315,10 +328,16 @@ def evaluate(space: ParameterSpace, paths, values, progress=None, criterion: Cri
         h, hd, _ = support_inputs(sc, supports, t)
         hdd = support_accelerations(sc, supports, t)[None] if space.unsprung and top.vehicle.wheels else None
         members = np.array(members)
-        for k0 in range(0, len(members), BATCH_SUB):
-            idx = members[k0 : k0 + BATCH_SUB]
-            ex = wheel_load_extremes(top, vvals[idx], h[None], hd[None], base.dt, hdd=hdd)
-            rec.add(idx, ex, criterion, t, sc.speed)
+        batches = [members[k0 : k0 + BATCH_SUB] for k0 in range(0, len(members), BATCH_SUB)]
+
+        def run(idx, h=h, hd=hd, hdd=hdd):
+            return wheel_load_extremes(top, vvals[idx], h[None], hd[None], base.dt, hdd=hdd)
+
+        # passes on as many threads as there are cores: LAPACK, BLAS and the compiled
+        # recursion release the GIL; the figures are taken in order
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            for idx, ex in zip(batches, pool.map(run, batches)):
+                rec.add(idx, ex, criterion, t, sc.speed)
     return rec.table(paths, values, reasons, len(valid))
 
 

@@ -4,9 +4,9 @@ Every variant of a batch is assembled, statically loaded, diagonalised and run o
 its support inputs with the same exact first-order-hold modal recursion as
 :mod:`asymdyn.vehicle.response`, vectorised over the batch: numpy's stacked
 ``eig``/``inv``/``solve`` for the matrices, and for the time recursion
-``z[k] = E z[k-1] + u[k]`` its closed form ``z[k] = E^k cumsum(E^-i u[i])`` taken in
-blocks short enough that ``|E|^-L`` stays moderate, the blocks joined by their
-carries. No Python loop runs over time steps or over variants.
+``z[k] = E z[k-1] + u[k]`` one compiled pass over all variants' modes
+(:func:`asymdyn.compiled.modal_scan`). No Python loop runs over time steps or
+over variants.
 
 Only what the safety criteria need is kept (:class:`~asymdyn.vehicle.criteria.WheelLoadExtremes`):
 per wheel the static load and the smallest and largest load with their times.
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from asymdyn.compiled import modal_scan
 from asymdyn.defaults import GRAVITY
 from asymdyn.vehicle.assemble import (
     assemble_batch,
@@ -48,34 +49,6 @@ class Topology:
         unsprung = {w.name: self.params.index(f"wheels.{w.name}.mass") for w in v.wheels}
         self.unsprung_cols = np.array([unsprung.get(w, -1) for w in self.wheels])
         self.Su = wheel_supports(vehicle, self.supports)  # (nw, ns): each wheel's share of its supports
-
-
-def _scan(E: np.ndarray, u: np.ndarray, growth: float = 1e6) -> np.ndarray:
-    """z[k] = E z[k-1] + u[k] along the last axis, z[-1] = 0, for every row at once.
-
-    Within a block of L samples ``z = E^j (c E + cumsum(E^-i u_i))``; L is chosen so
-    that ``|E|^-L <= growth`` for the most damped row, which bounds the rounding of the
-    cumulative sum; blocks are joined through their last value (the carry).
-    """
-    N = u.shape[-1]
-    logE = np.log(E)
-    decay = float(np.max(-logE.real))
-    L = int(min(N, max(8, np.log(growth) / max(decay, 1e-12))))
-    nb = -(-N // L)
-    z = np.empty_like(u)
-    j = np.arange(L)
-    up = np.exp(logE[..., None] * j)  # E^j
-    down = np.exp(-logE[..., None] * j)  # E^-j
-    c = np.zeros(u.shape[:-1], dtype=complex)
-    for b in range(nb):  # one step per block of L samples, not per sample
-        sl = slice(b * L, min((b + 1) * L, N))
-        m = sl.stop - sl.start
-        blk = np.cumsum(u[..., sl] * down[..., :m], axis=-1)
-        blk += (c * E)[..., None]
-        blk *= up[..., :m]
-        z[..., sl] = blk
-        c = blk[..., -1] if m == L else c
-    return z
 
 
 def wheel_load_extremes(
@@ -164,20 +137,22 @@ def wheel_load_extremes(
     at_rest = not np.any(z0)
     k0 = int(active[0]) if (active.size and at_rest) else 0
     k1 = min(int(active[-1]) + 2, N) if active.size else 1
-    r = WB @ hT[..., k0:k1]  # (B, modes, window) modal inputs
-    u = np.empty_like(r)
-    u[..., 0] = z0 if k0 == 0 else bn * r[..., 0]
-    np.multiply(bn[..., None], r[..., 1:], out=u[..., 1:])
-    u[..., 1:] += bp[..., None] * r[..., :-1]
-    z = _scan(E, u)
-    Qw = (
-        (CV @ z).real
-        + Dh @ hT[..., k0:k1]
-        + Dhd @ np.swapaxes(hd, 1, 2)[..., k0:k1]
-        + unsprung(slice(k0, k1))
-        + Q0[..., None]
-    )
-    qmin, qmax, amin, amax = Qw.min(axis=-1), Qw.max(axis=-1), Qw.argmin(axis=-1) + k0, Qw.argmax(axis=-1) + k0
+    # time-major over the window: the modal inputs as two real products, the recursion
+    # compiled, the loads one real product of (Re z, Im z) and the inputs
+    WBt = np.swapaxes(WB, 1, 2)  # (B, ns, modes)
+    hw = h[:, k0:k1]
+    rr, ri = np.ascontiguousarray(hw @ WBt.real), np.ascontiguousarray(hw @ WBt.imag)  # (B, window, modes)
+    m = rr.shape[2]
+    first = z0 if k0 == 0 else bn * (rr[:, 0] + 1j * ri[:, 0])
+    Z = np.empty((B, rr.shape[1], 2 * m))
+    E_, bn_, bp_, first_ = (np.ascontiguousarray(np.broadcast_to(x, (B, m))) for x in (E, bn, bp, first))
+    modal_scan(E_, bn_, bp_, rr, ri, first_, Z)
+    CVri = np.concatenate([CV.real, -CV.imag], axis=-1)  # (B, nw, 2 modes)
+    Qt = Z @ np.swapaxes(CVri, 1, 2) + hw @ np.swapaxes(Dh, 1, 2) + hd[:, k0:k1] @ np.swapaxes(Dhd, 1, 2)
+    if hdd is not None:
+        Qt += hdd[:, k0:k1] @ np.swapaxes(Du, 1, 2)
+    Qt += Q0[:, None, :]
+    qmin, qmax, amin, amax = Qt.min(axis=1), Qt.max(axis=1), Qt.argmin(axis=1) + k0, Qt.argmax(axis=1) + k0
     if k0 > 0:  # at rest before the window: the static loads
         amin = np.where(Q0 < qmin, 0, amin)
         amax = np.where(Q0 > qmax, 0, amax)
@@ -186,7 +161,7 @@ def wheel_load_extremes(
     if k1 < N and not inputs_after:
         # free decay after the window: |Q - Q0| <= sum_m |CV z_m| |E_m|^j bounds what is left, so
         # the samples are needed only until that envelope cannot reach a new extreme
-        zc = z[..., -1]
+        zc = Z[:, -1, :m] + 1j * Z[:, -1, m:]
         amp = np.abs(CV) * np.abs(zc)[:, None, :]  # (B, nw, modes)
         decay = np.abs(E)[:, None, :]
         j = np.arange(1, N - k1 + 1)
@@ -202,7 +177,13 @@ def wheel_load_extremes(
             qmin, qmax, amin, amax = _join(qmin, qmax, amin, amax, Qf, k1)
     elif k1 < N:
         Qf = (
-            (CV @ (z[..., -1:] * np.exp(np.log(E)[..., None] * np.arange(1, N - k1 + 1)))).real
+            (
+                CV
+                @ (
+                    (Z[:, -1, :m, None] + 1j * Z[:, -1, m:, None])
+                    * np.exp(np.log(E)[..., None] * np.arange(1, N - k1 + 1))
+                )
+            ).real
             + Dh @ hT[..., k1:]
             + Dhd @ np.swapaxes(hd, 1, 2)[..., k1:]
             + unsprung(slice(k1, N))
