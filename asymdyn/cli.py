@@ -597,11 +597,21 @@ def carrier_inverse_cmd(
 @_reference_option
 @_unsprung_option
 @_contact_option
-def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, no_unsprung, contact):
+@click.option(
+    "--stream/--no-stream",
+    default=None,
+    help="keep no histories, only extremes, exceedances, load histograms and comfort (default: stream "
+    "when the histories would not fit --max-memory; --no-stream refuses instead)",
+)
+def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, no_unsprung, contact, stream):
     """Response to track or road irregularities: wheel loads and safety verdict.
 
     SCENARIO is a scenario TOML file or a built-in one (bump-left, twist).
     """
+    if stream and plot:
+        raise InputError("--plot", "a streamed run keeps no histories to draw (drop --stream)")
+    if plot:  # the figure needs the histories: refused by the memory budget rather than streamed
+        stream = False
     from asymdyn.vehicle.outputs import FIGURE_OUTPUTS
     from asymdyn.vehicle.response import simulate
 
@@ -610,7 +620,19 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, n
     outputs = "all" if out_file else FIGURE_OUTPUTS if plot else None  # the file has every history
     with err.status("simulating ..."):
         r = simulate(
-            v, sc, limit=limit, reference=reference, unsprung=not no_unsprung, contact=contact, outputs=outputs
+            v,
+            sc,
+            limit=limit,
+            reference=reference,
+            unsprung=not no_unsprung,
+            contact=contact,
+            outputs=outputs,
+            stream=stream,
+        )
+    if r.summary is not None and not stream:
+        err.print(
+            f"streamed: the histories of {r.summary.samples:,} samples would not fit the memory budget "
+            "(--max-memory); the extremes and verdict are exact, --out holds the summary"
         )
     if out_file:
         r.to_netcdf(out_file)

@@ -71,7 +71,7 @@ def _modal_kernel():
     return kernel
 
 
-def add_profile_motion(xs, zs, gs, ks, dks, t, v, X, w, wg, wc, z, g, c) -> None:
+def add_profile_motion(xs, zs, ks, t, v, X, w, wg, wc, z, g, c) -> None:
     """Add a sampled profile's height, slope and curvature under moving points.
 
     Point j is at ``s = v t[k] + X[j]`` at sample k; ``z[k, j] += w[j] z(s)``,
@@ -86,10 +86,10 @@ def add_profile_motion(xs, zs, gs, ks, dks, t, v, X, w, wg, wc, z, g, c) -> None
     ----------
     xs, zs : ndarray (P,)
         The points, xs increasing, P >= 2.
-    gs : ndarray (P - 1,)
-        Slopes of the intervals.
-    ks, dks : ndarray (P,), (P - 1,)
-        Curvature at the points and its slopes (zeros for a profile that has none).
+    ks : ndarray (P,)
+        Curvature at the points (zeros for a profile that has none). Slopes are formed
+        on the fly (``np.diff(zs) / np.diff(xs)``, the same arithmetic), so that a long
+        profile needs no more arrays than its points.
     t : ndarray (L,)
     v : float
     X, w, wg, wc : ndarray (C,)
@@ -101,11 +101,11 @@ def add_profile_motion(xs, zs, gs, ks, dks, t, v, X, w, wg, wc, z, g, c) -> None
     >>> xs = np.array([0.0, 1.0, 2.0]); zs = np.array([0.0, 1.0, 3.0])
     >>> t = np.array([-1.0, 0.5, 1.5, 2.0]); z, g, c = (np.zeros((4, 1)) for _ in range(3))
     >>> one = np.ones(1)
-    >>> add_profile_motion(xs, zs, np.diff(zs), np.zeros(3), np.zeros(2), t, 1.0, np.zeros(1), one, one, one, z, g, c)
+    >>> add_profile_motion(xs, zs, np.zeros(3), t, 1.0, np.zeros(1), one, one, one, z, g, c)
     >>> z[:, 0].tolist(), g[:, 0].tolist()
     ([0.0, 0.5, 2.0, 3.0], [0.0, 1.0, 2.0, 0.0])
     """
-    _profile_kernel()(xs, zs, gs, ks, dks, t, float(v), X, w, wg, wc, z, g, c)
+    _profile_kernel()(xs, zs, ks, t, float(v), X, w, wg, wc, z, g, c)
 
 
 @functools.cache
@@ -113,7 +113,7 @@ def _profile_kernel():
     import numba
 
     @numba.njit(cache=True, nogil=True)
-    def kernel(xs, zs, gs, ks, dks, t, v, X, w, wg, wc, z, g, c):  # pragma: no cover - compiled
+    def kernel(xs, zs, ks, t, v, X, w, wg, wc, z, g, c):  # pragma: no cover - compiled
         P = xs.shape[0]
         L, C = z.shape
         x0, x1 = xs[0], xs[P - 1]
@@ -149,9 +149,11 @@ def _profile_kernel():
                         c[k, j] += wc[j] * ks[P - 1]
                 else:
                     d = s - xs[i]
-                    z[k, j] += w[j] * (zs[i] + d * gs[i])
-                    g[k, j] += wg[j] * gs[i]
-                    c[k, j] += wc[j] * (ks[i] + d * dks[i])
+                    step = xs[i + 1] - xs[i]
+                    gi = (zs[i + 1] - zs[i]) / step
+                    z[k, j] += w[j] * (zs[i] + d * gi)
+                    g[k, j] += wg[j] * gi
+                    c[k, j] += wc[j] * (ks[i] + d * ((ks[i + 1] - ks[i]) / step))
 
     return kernel
 
@@ -326,5 +328,65 @@ def _scan_kernel():
                     zr[i], zi[i] = x, y
                     out[b, k, i] = x
                     out[b, k, m + i] = y
+
+    return kernel
+
+
+def count_loads(Q, Q0, level, lo, step, below, samples, events, histogram) -> None:
+    """Exceedances of a level and a histogram of ``Q / Q0``, one pass over a chunk.
+
+    Parameters
+    ----------
+    Q : ndarray (L, n)
+        Loads of the chunk.
+    Q0, level : ndarray (n,)
+        Reference loads and the level counted below.
+    lo, step : float
+        The histogram's first edge and bin width; bin 0 counts below ``lo``, the last
+        bin above the last edge (``histogram.shape[1] - 2`` bins between).
+    below : ndarray of bool (n,)
+        Whether the sample before the chunk was below the level (updated).
+    samples, events : ndarray of int64 (n,)
+        Samples below the level and down-crossings into it (added to).
+    histogram : ndarray of int64 (n, nb + 2)
+        Added to.
+
+    Examples
+    --------
+    >>> below, s, e = np.zeros(1, bool), np.zeros(1, np.int64), np.zeros(1, np.int64)
+    >>> hist = np.zeros((1, 4), np.int64)
+    >>> count_loads(np.array([[1.0], [0.2], [0.3], [0.9], [0.1]]), np.ones(1), np.full(1, 0.4),
+    ...             0.0, 0.5, below, s, e, hist)
+    >>> s.tolist(), e.tolist(), hist.tolist()
+    ([3], [2], [[0, 3, 1, 1]])
+    """
+    _count_kernel()(Q, Q0, level, float(lo), float(step), below, samples, events, histogram)
+
+
+@functools.cache
+def _count_kernel():
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def kernel(Q, Q0, level, lo, step, below, samples, events, histogram):  # pragma: no cover - compiled
+        L, n = Q.shape
+        top = histogram.shape[1] - 1
+        for k in range(L):
+            for j in range(n):
+                q = Q[k, j]
+                now = q < level[j]
+                if now:
+                    samples[j] += 1
+                    if not below[j]:
+                        events[j] += 1
+                below[j] = now
+                b = np.floor((q / Q0[j] - lo) / step)
+                if b < 0.0:
+                    i = 0
+                elif b >= top - 1:
+                    i = top
+                else:
+                    i = int(b) + 1
+                histogram[j, i] += 1
 
     return kernel

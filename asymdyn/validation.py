@@ -204,6 +204,27 @@ def check_memory(field: str, n_bytes: float, what: str, budget: float | None = N
         )
 
 
+def fits_memory(n_bytes: float) -> bool:
+    """Whether `n_bytes` fit the memory budget (:func:`check_memory` without the error).
+
+    Parameters
+    ----------
+    n_bytes : float
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> fits_memory(1e6), fits_memory(1e15)
+    (True, False)
+    """
+    from asymdyn.defaults import MEMORY_BUDGET_BYTES
+
+    return bool(n_bytes <= (BUDGET.get() or MEMORY_BUDGET_BYTES))
+
+
 SCALE_SPREAD = 1e12  # numbers further apart than this leave no digit for the smaller in one solve
 
 

@@ -1,6 +1,8 @@
 """Bad flags and output paths are answered before any work, with exit 2 and one line
 naming the flag (a part of issue 11's cases), and memory is guarded before it is spent."""
 
+import json
+
 import pytest
 
 from asymdyn.cli import main
@@ -129,13 +131,17 @@ def test_a_carrier_mass_beyond_what_one_solve_resolves(tmp_path, capsys, mass):
 
 
 def test_the_memory_budget_is_a_flag(capsys):
-    """--max-memory sets what a request may hold: 1 MB refuses the bump run (about 1.2 MiB
-    of histories) before it is computed; 2 GB lets it through; a size that is no size is
-    one line."""
+    """--max-memory sets what a request may hold: under 1 MB the bump run (about 1.2 MiB of
+    histories) streams, or with --no-stream is refused before it is computed; 2 GB lets it
+    through whole; a size that is no size is one line."""
     with pytest.raises(SystemExit) as exc:
-        main(["--max-memory", "1 MB", "simulate", "paper-9dof", "bump-left", "--json"])
+        main(["--max-memory", "1 MB", "simulate", "paper-9dof", "bump-left", "--json", "--no-stream"])
     err = capsys.readouterr().err
     assert exc.value.code == 2 and "more than the 977 KiB a request may use (--max-memory)" in err
+    with pytest.raises(SystemExit) as exc:
+        main(["--max-memory", "1 MB", "simulate", "paper-9dof", "bump-left", "--json"])
+    out, err = capsys.readouterr()
+    assert exc.value.code == 0 and "streamed" in err and json.loads(out)["stream"]["samples"] > 0
     with pytest.raises(SystemExit) as exc:
         main(["--max-memory", "2 GB", "simulate", "paper-9dof", "bump-left", "--json"])
     assert exc.value.code == 0

@@ -204,6 +204,63 @@ def sperling_index(
     return np.sum(terms, axis=0) ** 0.1
 
 
+def sperling_weighting(f: np.ndarray, direction: str = "vertical") -> np.ndarray:
+    """Sperling's frequency weighting B(f) of the spectral (RMS) form of Wz.
+
+    ``B(f) = 0.588 sqrt[(1.911 f^2 + (0.25 f^2)^2) / ((1 - 0.277 f^2)^2 + (1.563 f - 0.0368 f^3)^2)]``,
+    lateral 1.25 times the vertical (source: ``../shared/REFERENCE.md``, "Sperling Wz", as
+    in the public codes comfpy ``calculate_Wz`` and janiex/SimulinkMatlab; not yet checked
+    against the text of EN 12299 / UIC 513).
+
+    Parameters
+    ----------
+    f : ndarray
+        Hz.
+    direction : {"vertical", "lateral"}
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> round(float(sperling_weighting(np.array([1.0]))[0]), 3)
+    0.489
+    """
+    f = np.asarray(f, dtype=float)
+    B = 0.588 * np.sqrt(
+        (1.911 * f**2 + (0.25 * f**2) ** 2) / ((1 - 0.277 * f**2) ** 2 + (1.563 * f - 0.0368 * f**3) ** 2)
+    )
+    return B * (1.25 if direction == "lateral" else 1.0)
+
+
+def sperling_spectral(f: np.ndarray, G: np.ndarray, direction: str = "vertical") -> np.ndarray:
+    """Sperling Wz of a stationary random signal from its one-sided PSD (the spectral form).
+
+    ``Wz = (2 integral B(f)^2 G_a(f) df)^0.15`` with G_a in (cm/s^2)^2/Hz: the 2 turns the
+    RMS into the peak amplitude of the classic formula (:func:`sperling_index`), whose
+    per-line sum holds for discrete harmonics only.
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Evenly spaced, Hz.
+    G : ndarray (F,) or (F, k)
+        One-sided PSD of the acceleration, (m/s^2)^2/Hz.
+    direction : {"vertical", "lateral"}
+
+    Returns
+    -------
+    float or ndarray (k,)
+    """
+    f = np.asarray(f, dtype=float)
+    G = np.asarray(G, dtype=float)
+    df = f[1] - f[0] if len(f) > 1 else 1.0
+    B2 = sperling_weighting(f, direction) ** 2
+    shape = (-1,) + (1,) * (G.ndim - 1)
+    return (2.0 * np.sum(B2.reshape(shape) * G * 1e4, axis=0) * df) ** 0.15
+
+
 @dataclass(frozen=True)
 class PointComfort:
     """Comfort figures at one body point from its vertical acceleration."""

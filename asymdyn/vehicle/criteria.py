@@ -595,24 +595,26 @@ def assess_wheel_loads(
     """
     tracker = LoadTracker(loads.shape[1])
     tracker.update(0, loads)
-    return assess_tracked(t, tracker, static, names, positions, speed, criterion)
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    return assess_tracked(dt, tracker, static, names, positions, speed, criterion, float(t[0]))
 
 
 def assess_tracked(
-    t: np.ndarray,
+    dt: float,
     tracker: LoadTracker,
     static: np.ndarray,
     names: Sequence[str],
     positions: Sequence,
     speed: float,
     criterion: Unloading | None = None,
+    t0: float = 0.0,
 ) -> Assessment:
     """:func:`assess_wheel_loads` from the extremes a :class:`LoadTracker` kept.
 
     Parameters
     ----------
-    t : ndarray (N,)
-        The sample times (or any array indexable by sample).
+    dt : float
+        Sample step, s: sample k is at ``t0 + k dt``.
     tracker : LoadTracker
     static : ndarray (n_wheels,)
         Q0, N.
@@ -621,12 +623,15 @@ def assess_tracked(
     speed : float
         m/s.
     criterion : Unloading, optional
+    t0 : float
+        Time of sample 0, s.
 
     Returns
     -------
     Assessment
     """
     criterion = criterion or Unloading()
+    t = lambda k: t0 + k * dt  # noqa: E731  (uniform samples: no time array needed)
     ex = tracker.extremes(static, names, positions)
     ratio, where = (x[0] for x in criterion.per_wheel(ex))
     Q0 = criterion.reference_load(ex)[0]
@@ -642,10 +647,10 @@ def assess_tracked(
                 min_load_n=float(ex.min_load[0, j]),
                 max_load_n=float(ex.max_load[0, j]),
                 max_unloading_ratio=float(ratio[j]),
-                t_worst_s=float(t[k]),
-                s_worst_m=float(speed * t[k] + ex.positions[j, 0]),
+                t_worst_s=float(t(k)),
+                s_worst_m=float(speed * t(k) + ex.positions[j, 0]),
                 contact_lost=first_lost >= 0,
-                t_contact_lost_s=None if first_lost < 0 else float(t[first_lost]),
+                t_contact_lost_s=None if first_lost < 0 else float(t(first_lost)),
                 reference_load_n=float(Q0[j]),
             )
         )

@@ -94,6 +94,28 @@ class Scenario(Frozen):
         ndarray (N,)
             s.
         """
+        N = self.sample_count(x_min, speed)
+        check_memory(
+            "duration" if self.duration is not None else "speed",
+            N * 8 * 64,
+            f"{N - 1:,.0f} output steps (duration {(N - 1) * self.dt:g} s at dt = {self.dt:g} s)",
+        )
+        return np.arange(N) * self.dt
+
+    def sample_count(self, x_min: float, speed: float | None = None) -> int:
+        """How many output times :meth:`times` has (without forming them).
+
+        Parameters
+        ----------
+        x_min : float
+            X of the rearmost ground support, m.
+        speed : float, optional
+            Speed that sets the run-out time.
+
+        Returns
+        -------
+        int
+        """
         duration = self.duration
         if duration is None:
             end = self.profile_end()
@@ -103,12 +125,9 @@ class Scenario(Frozen):
         steps = duration / self.dt
         if not steps >= 1:
             raise InputError("duration", f"{duration:g} s is shorter than one output step dt = {self.dt:g} s")
-        check_memory(
-            "duration" if self.duration is not None else "speed",
-            steps * 8 * 64,
-            f"{steps:,.0f} output steps (duration {duration:g} s at dt = {self.dt:g} s)",
-        )
-        return np.arange(int(round(steps)) + 1) * self.dt
+        if not steps < 1e12:
+            raise InputError("duration", f"{steps:.3g} output steps are more than any run can take")
+        return int(round(steps)) + 1
 
 
 def scenario_from_dict(data: dict, base: str | Path = ".") -> Scenario:

@@ -128,13 +128,15 @@ def foh_response(
     width = 3 * n + 3 * ns
     maps = {name: (np.eye(n, width, i * n), np.zeros(n)) for i, name in enumerate(("q", "qd", "qdd"))}
     zero = np.zeros((min(len(t), RESPONSE_CHUNK), ns))
-    out = modal_outputs(system, t, lambda k0, k1: (h[k0:k1], hd[k0:k1], zero[: k1 - k0]), maps, q0, qd0)
+    dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
+    out = modal_outputs(system, len(t), dt, lambda k0, k1: (h[k0:k1], hd[k0:k1], zero[: k1 - k0]), maps, q0, qd0)
     return StateResponse(t, out["q"], out["qd"], out["qdd"])
 
 
 def modal_outputs(
     system: System,
-    t: np.ndarray,
+    N: int,
+    dt: float,
     inputs: Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]],
     maps: dict[str, tuple[np.ndarray, np.ndarray]],
     q0: np.ndarray | None = None,
@@ -151,8 +153,10 @@ def modal_outputs(
     Parameters
     ----------
     system : System
-    t : ndarray (N,)
-        Uniform sample times, s.
+    N : int
+        Samples (times ``k dt``, k = 0 .. N - 1).
+    dt : float
+        s.
     inputs : callable (k0, k1) -> (h, h', h'')
         The support motion at samples k0..k1-1, each (k1 - k0, n_supports).
     maps : dict of str to (G, c)
@@ -169,8 +173,7 @@ def modal_outputs(
     dict of str to ndarray (N, k)
         Empty when not `store`.
     """
-    n, N = system.n, len(t)
-    dt = float(t[1] - t[0]) if N > 1 else 1.0
+    n = system.n
     h0, hd0, hdd0 = inputs(0, min(N, RESPONSE_CHUNK))
     ns = h0.shape[1]
     rec = ModalRecursion(system, dt, h0[0], q0, qd0)

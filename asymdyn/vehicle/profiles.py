@@ -400,39 +400,39 @@ class Sampled(Shape):
         one, zero = np.ones(1), np.zeros(1)
         for j in range(cols.shape[1]):
             part = [np.zeros((cols.shape[0], 1)) for _ in range(3)]
-            add_profile_motion(*self.table()[:5], np.ascontiguousarray(cols[:, j]), 1.0, zero, one, one, one, *part)
+            add_profile_motion(*self.table(), np.ascontiguousarray(cols[:, j]), 1.0, zero, one, one, one, *part)
             for o, p in zip(out, part):
                 o[:, j] = p[:, 0]
         return tuple(o.reshape(s.shape) for o in out)
 
     def add_motion(self, t, speed, X, w, h, hd, hdd, accelerations=True):
-        xs, zs, gs, ks, dks = self.table()[:5]
+        xs, zs, ks = self.table()
         # one compiled pass per support: no search per sample, no temporaries
-        add_profile_motion(xs, zs, gs, ks, dks, t, speed, X, w, w * speed, w * speed**2 * accelerations, h, hd, hdd)
+        add_profile_motion(xs, zs, ks, t, speed, X, w, w * speed, w * speed**2 * accelerations, h, hd, hdd)
 
-    def table(self) -> tuple[np.ndarray, ...]:
-        """The points, the slopes between them, the curvature at them and its slopes, and
-        the slope jump at every point (computed once per profile).
+    def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The points and the curvature at them (zeros for a linear interpolant).
 
         Returns
         -------
-        xs, zs, gs, ks, dks, jumps : ndarray
+        xs, zs, ks : ndarray
         """
         xs, zs = self.samples()
-        key = ("table", id(xs), id(zs))  # the cache holds xs and zs too, so their ids stay theirs
-        if key not in _CACHE:
-            ks = self._curvature_points()
-            gs = np.diff(zs) / np.diff(xs)
-            jumps = np.diff(np.concatenate([[0.0], gs, [0.0]]))
-            _CACHE[key] = (xs, zs, gs, ks, np.diff(ks) / np.diff(xs), jumps)
-        return _CACHE[key]
+        return xs, zs, self._curvature_points()
 
     def _curvature_points(self) -> np.ndarray:
-        return np.zeros(len(self.samples()[0]))  # linear between its points: all of z'' is in the kinks
+        xs = self.samples()[0]
+        key = ("no curvature", len(xs))
+        if key not in _CACHE:  # linear between its points: all of z'' is in the kinks
+            _CACHE[key] = np.zeros(len(xs))
+        return _CACHE[key]
 
     def kinks(self):
-        table = self.table()  # linear between its points: every point is a kink
-        return table[0], table[5]
+        xs, zs = self.samples()
+        key = ("kinks", id(xs), id(zs))  # the samples stay cached, so their ids stay theirs
+        if key not in _CACHE:  # linear between its points: every point is a kink
+            _CACHE[key] = (xs, np.diff(np.concatenate([[0.0], np.diff(zs) / np.diff(xs), [0.0]])))
+        return _CACHE[key]
 
     def end(self):
         return float(self.samples()[0][-1])
@@ -493,10 +493,11 @@ class RandomProfile(Sampled):
         return np.zeros(0), np.zeros(0)  # the surface is the sum of its harmonics: smooth
 
     def _generated(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        key = (self.model_dump_json(), self.extent, self.side)
+        key = (self.model_dump_json(), self.extent)  # both sides at once: one set of phases
         if key not in _CACHE:
             _CACHE[key] = self._generate()
-        return _CACHE[key]
+        s, sides = _CACHE[key]
+        return (s, *sides[self.side])
 
     def _grid(self):
         lo, hi = self.extent
@@ -507,17 +508,34 @@ class RandomProfile(Sampled):
         return lo, ds, N, n
 
     def _generate(self):
+        # a long track has millions of harmonics: the arrays are formed in place and let go
+        # as soon as they are used (the same arithmetic as the plain expressions)
         lo, ds, N, n = self._grid()
         band = (n >= 1 / self.wavelength_max) & (n <= 1 / self.wavelength_min)
         dn = n[1] - n[0]
         rng = np.random.default_rng(self.seed)
-        phases = np.exp(2j * np.pi * rng.random((2, len(n))))
-        cL, cR = self._amplitudes(n, dn, band, phases)
-        c = cL if self.side == "left" else cR
-        z = np.fft.irfft(c * N / 2, n=N)  # sum of A_k cos(2 pi n_k s + phi_k)
-        k = np.fft.irfft(-((2 * np.pi * n) ** 2) * c * N / 2, n=N)  # its second derivative, term by term
-        s = lo + ds * np.arange(N)
-        return s, z, k
+        u = rng.random((2, len(n)))
+        phases = np.empty(u.shape, dtype=complex)
+        np.multiply(u, 2j * np.pi, out=phases)
+        del u
+        np.exp(phases, out=phases)
+        amplitudes = list(self._amplitudes(n, dn, band, phases))
+        del phases
+        curv = -((2 * np.pi * n) ** 2)
+        sides = {}
+        for side in ("left", "right"):
+            c = amplitudes.pop(0)
+            ck = curv * c
+            ck *= N
+            ck /= 2
+            k = np.fft.irfft(ck, n=N)  # the second derivative, term by term
+            del ck
+            c *= N
+            c /= 2
+            z = np.fft.irfft(c, n=N)  # sum of A_k cos(2 pi n_k s + phi_k)
+            del c
+            sides[side] = (z, k)
+        return lo + ds * np.arange(N), sides
 
     def psd(self, n):
         """One-sided PSD of this side's profile, m^2/(cycles/m), at n (cycles/m)."""

@@ -18,6 +18,7 @@ import xarray as xr
 from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
+from asymdyn.validation import fits_memory
 from asymdyn.vehicle.assemble import System, wheel_matrices
 from asymdyn.vehicle.comfort import PointComfort
 from asymdyn.vehicle.criteria import Assessment, Reference, with_flights
@@ -25,6 +26,7 @@ from asymdyn.vehicle.excitation import Scenario
 from asymdyn.vehicle.foh import check_time_step, modal_outputs
 from asymdyn.vehicle.model import Vehicle
 from asymdyn.vehicle.outputs import ALL_OUTPUTS, ATTRS, DIMS, output_maps, requested
+from asymdyn.vehicle.stream import RunningSummary
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,6 +50,7 @@ class Response:
     dataset: xr.Dataset
     assessment: Assessment
     comfort: tuple[PointComfort, ...] = ()
+    summary: RunningSummary | None = None
 
     def to_dict(self) -> dict:
         """The ``simulate --json`` document: the assessment, and comfort at the output points.
@@ -58,6 +61,8 @@ class Response:
         """
         doc = self.assessment.to_dict()
         doc["comfort"] = [c.to_dict() for c in self.comfort]
+        if self.summary is not None:  # a streamed run: what it kept besides the extremes
+            doc["stream"] = self.summary.to_dict([w.name for w in self.assessment.wheels])
         return doc
 
     @property
@@ -85,6 +90,7 @@ def simulate(
     unsprung: bool = True,
     contact: str = "bilateral",
     outputs: str | Sequence[str] | None = None,
+    stream: bool | None = None,
 ) -> Response:
     """Run a vehicle over a scenario: time response, wheel loads, safety verdict.
 
@@ -114,6 +120,11 @@ def simulate(
         default :data:`~asymdyn.vehicle.outputs.DEFAULT_OUTPUTS` (coordinates, wheel loads,
         output points). Each is one matrix product of the modal states per chunk of
         time, and only those asked for are formed; ``wheel_load`` is always recorded.
+    stream : bool, optional
+        Keep no histories, only a running summary (:mod:`asymdyn.vehicle.stream`):
+        the same extremes and verdict, exceedance counts, load histograms and spectral
+        comfort figures, in memory that does not grow with the run. Default: stream
+        when the histories would not fit the memory budget (``--max-memory``).
 
     Returns
     -------
@@ -132,7 +143,7 @@ def simulate(
     """
     from asymdyn.vehicle.assemble import assemble, unsprung_matrix
     from asymdyn.vehicle.comfort import comfort_figures
-    from asymdyn.vehicle.criteria import LoadTracker, Unloading, assess_tracked
+    from asymdyn.vehicle.criteria import LoadTracker, Unloading, assess_tracked, axle_groups, axle_mean
     from asymdyn.vehicle.excitation import check_coverage, support_motion, with_extent
     from asymdyn.vehicle.static import static_state
 
@@ -142,9 +153,16 @@ def simulate(
     system = assemble(vehicle)
     check_time_step(system, scenario.dt)
     X = np.array([s.at[0] for s in system.supports]) if system.supports else np.zeros(1)
-    t = scenario.times(X.min())
-    scenario = with_extent(scenario, X.min() - 1.0, scenario.speed * t[-1] + X.max() + 1.0)
-    check_coverage(scenario, system.supports, t)
+    dt = scenario.dt
+    N = scenario.sample_count(X.min())
+    if stream is None:  # automatic: when the histories would not fit the memory budget
+        stream = contact == "bilateral" and not fits_memory(N * 8 * 64)
+    if stream and contact == "unilateral":
+        raise InputError("--stream", "unilateral contact switches regimes on the whole history: it cannot stream")
+    t = None if stream else scenario.times(X.min())  # (the memory check for the full histories)
+    t_end = (N - 1) * dt
+    scenario = with_extent(scenario, X.min() - 1.0, scenario.speed * t_end + X.max() + 1.0)
+    check_coverage(scenario, system.supports, np.array([0.0, t_end]))
     st = static_state(vehicle, system)
     names, _, _ = wheel_matrices(system)
     Q0 = np.array([st.wheel_load(w) for w in names])
@@ -154,23 +172,35 @@ def simulate(
     maps = output_maps(system, points, Q0, static_force, unsprung)  # names an unknown body
     for i, (body, at) in enumerate(points):
         _check_on_body(vehicle, i, body, at)
-    if points:  # comfort is figured from them
+    if stream:  # what the running summary takes in
+        wanted = ("wheel_load", "point_acceleration")
+    elif points:  # comfort is figured from them
         wanted = tuple(o for o in ALL_OUTPUTS if o in {*wanted, "point_acceleration"})
     linear = {name: (maps[name].coef, maps[name].const) for name in wanted if name in maps}
     accelerations = unsprung or "hdd" in wanted
+    criterion = Unloading(limit=UNLOADING_LIMIT if limit is None else limit, reference=reference or Q0_REFERENCE)
 
     def inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        h, hd, hdd = support_motion(scenario, system.supports, t[k0:k1], accelerations)
+        h, hd, hdd = support_motion(scenario, system.supports, np.arange(k0, k1) * dt, accelerations)
         if not (np.all(np.isfinite(h)) and np.all(np.isfinite(hd))):
             raise InputError("left", "the profile gives NaN or infinite heights")
         return h, hd, hdd
 
     tracker = LoadTracker(len(names))
-    unilateral = None
-    if contact == "unilateral":
+    unilateral = summary = None
+    if stream:
+        from asymdyn.vehicle.stream import RunningSummary
+
+        ref = axle_mean(Q0, axle_groups(np.asarray(positions))) if criterion.reference == "axle" else Q0
+        summary = RunningSummary(ref, criterion.limit, len(points), dt)
+        tracker = summary.loads
+        modal_outputs(system, N, dt, inputs, linear, q0, qd0, sink=summary.update, store=False)
+        data: dict[str, np.ndarray] = {}
+    elif contact == "unilateral":
         from asymdyn.vehicle.contact import unilateral_response
 
-        h, hd, hdd = inputs(0, len(t))
+        assert t is not None
+        h, hd, hdd = inputs(0, N)
         # a wheel with a mass flies as a body of its own; without the unsprung term it is massless
         masses = unsprung_matrix(system).sum(axis=1) if unsprung else None
         unilateral = unilateral_response(system, t, h, hd, Q0, static_force, q0, qd0, hdd=hdd, masses=masses)
@@ -185,8 +215,24 @@ def simulate(
         tracker.update(0, unilateral.loads)
     else:
         data = modal_outputs(
-            system, t, inputs, linear, q0, qd0, sink=lambda k0, chunk: tracker.update(k0, chunk["wheel_load"])
+            system, N, dt, inputs, linear, q0, qd0, sink=lambda k0, chunk: tracker.update(k0, chunk["wheel_load"])
         )
+    point_names = [f"{b}@{a[0]:g},{a[1]:g}" for b, a in points]
+    attrs = {
+        "vehicle": vehicle.name,
+        "speed_m_s": scenario.speed,
+        "dt_s": scenario.dt,
+        "angles": "paper's signs: +phix lowers the left side, +phiy raises the front",
+        "unsprung_inertia": int(unsprung),
+        "contact": contact,
+    }
+    assessment = assess_tracked(dt, tracker, Q0, names, positions, scenario.speed, criterion)
+    if summary is not None:
+        ds = summary.dataset(names, point_names, {**attrs, "streamed": 1})
+        ds["static_wheel_load"] = (("wheel",), Q0, {"units": "N"})
+        ds.attrs["valid_until_s"] = -1.0 if assessment.valid_until_s is None else assessment.valid_until_s
+        return Response(system, scenario, ds, assessment, summary.comfort(point_names), summary)
+    assert t is not None
     if "s_support" in wanted:
         data["s_support"] = scenario.speed * t[:, None] + X[None, :]
     labels = {
@@ -194,7 +240,7 @@ def simulate(
         "support": [s.name for s in system.supports],
         "spring": [s.name for s in vehicle.springs],
         "wheel": names,
-        "point": [f"{b}@{a[0]:g},{a[1]:g}" for b, a in points],
+        "point": point_names,
     }
     variables: dict[str, tuple] = {name: (("time", DIMS[name]), data[name], ATTRS[name]) for name in wanted}
     variables["static_wheel_load"] = (("wheel",), Q0, {"units": "N"})
@@ -206,15 +252,7 @@ def simulate(
             "wheel_x": ("wheel", [p[0] for p in positions], {"units": "m"}),
             "wheel_y": ("wheel", [p[1] for p in positions], {"units": "m"}),
         },
-        attrs={
-            "vehicle": vehicle.name,
-            "speed_m_s": scenario.speed,
-            "dt_s": scenario.dt,
-            "angles": "paper's signs: +phix lowers the left side, +phiy raises the front",
-            "unsprung_inertia": int(unsprung),
-            "contact": contact,
-            "outputs": " ".join(wanted),
-        },
+        attrs={**attrs, "outputs": " ".join(wanted)},
     )
     if unilateral is not None:
         ds["lift"] = (
@@ -222,12 +260,10 @@ def simulate(
             unilateral.lift,
             {"units": "m", "long_name": "lift of the wheel above its rail"},
         )
-    criterion = Unloading(limit=UNLOADING_LIMIT if limit is None else limit, reference=reference or Q0_REFERENCE)
-    assessment = assess_tracked(t, tracker, Q0, names, positions, scenario.speed, criterion)
     if unilateral is not None:
         assessment = with_flights(assessment, unilateral.flights, scenario.speed)
     ds.attrs["valid_until_s"] = -1.0 if assessment.valid_until_s is None else assessment.valid_until_s
-    comfort = comfort_figures(labels["point"], data["point_acceleration"], scenario.dt) if points else ()
+    comfort = comfort_figures(point_names, data["point_acceleration"], scenario.dt) if points else ()
     return Response(system, scenario, ds, assessment, comfort)
 
 
