@@ -22,6 +22,7 @@ states and the inputs.
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -190,22 +191,36 @@ def modal_outputs(
         full[:, -1] = c
         GT[name] = np.ascontiguousarray(full.T)
     out = {name: np.empty((N, G.shape[1])) for name, G in GT.items()} if store else {}
-    S = np.empty((min(RESPONSE_CHUNK, N), width))
-    S[:, -1] = 1.0
-    for k0 in range(0, N, RESPONSE_CHUNK):  # chunks of time, not time steps: each pass is vectorised
+
+    def produce(k0: int) -> np.ndarray:
+        """The engine's state over the chunk from k0: inputs and the modes' recursion."""
         k1 = min(k0 + RESPONSE_CHUNK, N)
         hc, hdc, hddc = (h0, hd0, hdd0) if k0 == 0 else inputs(k0, k1)
-        Sc = S[: k1 - k0]
+        Sc = np.empty((k1 - k0, width))
         rec.run(hc, Sc[:, :m2])
         Sc[:, m2 : m2 + ns] = hc
         Sc[:, m2 + ns : m2 + 2 * ns] = hdc
         Sc[:, m2 + 2 * ns : m2 + 3 * ns] = hddc
-        chunk = {}
-        for name, G in GT.items():
-            y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
-            chunk[name] = np.matmul(Sc, G, out=y)
-        if sink is not None:
-            sink(k0, chunk)
+        Sc[:, -1] = 1.0
+        return Sc
+
+    # two stages on two cores: a thread forms the next chunk's inputs and runs the
+    # recursion (compiled, without the GIL) while this one forms the outputs (BLAS) and
+    # feeds the sink; the recursion stays in order
+    starts = list(range(0, N, RESPONSE_CHUNK))
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(produce, 0)
+        for i, k0 in enumerate(starts):
+            Sc = pending.result()
+            if i + 1 < len(starts):
+                pending = pool.submit(produce, starts[i + 1])
+            k1 = k0 + len(Sc)
+            chunk = {}
+            for name, G in GT.items():
+                y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
+                chunk[name] = np.matmul(Sc, G, out=y)
+            if sink is not None:
+                sink(k0, chunk)
     return out
 
 
