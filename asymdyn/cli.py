@@ -692,6 +692,48 @@ def twist_cmd(vehicle, as_json, plot, limit, reference, body_twist, bogie_twist)
     out.print(result.describe())
 
 
+@cli.command("random")
+@click.argument("vehicle")
+@click.argument("scenario")
+@click.option("--length", default="10 km", show_default=True, help="run length L (a length with units, or m)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON")
+@click.option("--plot", callback=_output("file", FIGURE_SUFFIXES), help="draw the wheel loads' spectra to a PNG")
+@click.option(
+    "--limit", type=float, default=UNLOADING_LIMIT, show_default=True, callback=_limit, help="unloading-ratio limit"
+)
+@_reference_option
+@_unsprung_option
+def random_cmd(vehicle, scenario, length, as_json, plot, limit, reference, no_unsprung):
+    """Wheel loads on random track from the response spectrum: sigma, crossing rates,
+    Rice's rate of reaching the unloading level, the risk over a length, the expected
+    largest dQ/Q0 (Davenport) and the 99.85th percentile of Q.
+
+    SCENARIO must have random profiles (iso8608, fra, ore-b176).
+    """
+    from asymdyn.units import LENGTH, to_si
+    from asymdyn.vehicle.random_track import wheel_load_statistics
+
+    try:
+        length_m = to_si(length, LENGTH)
+    except ValueError as exc:
+        raise InputError("--length", f"expected a length such as '10 km', got {length!r} ({exc})") from None
+    if not (np.isfinite(length_m) and length_m > 0):
+        raise InputError("--length", f"must be a length > 0, got {length!r}")
+    stats = wheel_load_statistics(_vehicle(vehicle), _scenario(scenario), length_m, limit, reference, not no_unsprung)
+    from asymdyn.report.random_plot import plot_random
+
+    _draw(plot, lambda path: plot_random(stats, path))
+    if as_json:
+        _emit_json(stats.to_dict())
+        return
+    out.print(tables.random_table(stats))
+    out.print(stats.describe())
+    out.print(
+        f"band {stats.band_hz[0]:.3g} .. {stats.band_hz[1]:.3g} Hz (the profile's wavelengths at this speed), "
+        f"{stats.frequencies} frequencies"
+    )
+
+
 @cli.command("run")
 @click.argument("vehicle", required=False, default=presets.DEFAULT)
 @click.argument("scenario", required=False, default="bump-left")

@@ -246,6 +246,38 @@ def ranges_table(ranges: Sequence[PermissibleRange], reference: str, under: str 
     return table
 
 
+def random_table(stats) -> Table:
+    """Per-wheel load statistics on random track (:mod:`asymdyn.vehicle.random_track`).
+
+    Parameters
+    ----------
+    stats : RandomTrackStatistics
+
+    Returns
+    -------
+    rich.table.Table
+    """
+    table = Table(
+        title=f"Wheel loads on random track ({stats.speed_m_s * 3.6:.0f} km/h, {stats.length_m / 1e3:g} km, "
+        f"level dQ/Q0 = {stats.limit:g}, Q0 = {stats.reference} reference)"
+    )
+    cols = ("wheel", "Q static (kN)", "sigma (kN)", "nu0 (Hz)", "exceedances /km", "P over L", "E max dQ/Q0", "Q 99.85% (kN)")
+    for col in cols:
+        table.add_column(col, justify="left" if col == "wheel" else "right")
+    for w in stats.wheels:
+        table.add_row(
+            w.name,
+            f"{w.static_load_n / 1e3:.2f}",
+            f"{w.sigma_n / 1e3:.3f}",
+            f"{w.upcrossing_rate_hz:.2f}",
+            f"{w.exceedance_rate_per_km:.3g}",
+            f"{w.probability_over_length:.3g}",
+            f"{w.expected_max_unloading_ratio:.3f}",
+            f"{w.q_99_85_n / 1e3:.2f}",
+        )
+    return table
+
+
 def twist_table(result: TwistTest) -> Table:
     """Static and twisted wheel loads and the unloading of each wheel in the twist test.
 

@@ -142,7 +142,12 @@ def weighted_rms(a: np.ndarray, dt: float, weighting: str = "Wk") -> np.ndarray:
 
 def sperling_factor(f: np.ndarray, direction: str = "vertical") -> np.ndarray:
     """Sperling's frequency correction F(f): vertical 0.325 f^2 (f < 5.9 Hz),
-    400/f^2 (5.9-20 Hz), 1 above 20 Hz; lateral 0.8 f^2, 650/f^2, 1.
+    400/f^2 (5.9-20 Hz), 1 above 20 Hz; lateral 0.8 f^2 (f < 5.4 Hz), 650/f^2
+    (5.4-26 Hz), 1 above.
+
+    Each direction's breaks are where its pieces meet (``../shared/REFERENCE.md``):
+    0.325 f^2 = 400/f^2 at 5.92 Hz and 400/f^2 = 1 at 20 Hz; 0.8 f^2 = 650/f^2 at
+    5.34 Hz and 650/f^2 = 1 at 25.5 Hz -- the lateral ones are not the vertical ones.
 
     Parameters
     ----------
@@ -156,7 +161,8 @@ def sperling_factor(f: np.ndarray, direction: str = "vertical") -> np.ndarray:
     """
     f = np.asarray(f, dtype=float)
     lo, hi = (0.325, 400.0) if direction == "vertical" else (0.8, 650.0)
-    return np.where(f < 5.9, lo * f**2, np.where(f <= 20.0, hi / f**2, 1.0))
+    f1, f2 = (5.9, 20.0) if direction == "vertical" else (float((hi / lo) ** 0.25), float(np.sqrt(hi)))
+    return np.where(f < f1, lo * f**2, np.where(f <= f2, hi / f**2, 1.0))
 
 
 def sperling_index(
@@ -270,6 +276,7 @@ class PointComfort:
     a_wk: float
     a_wb: float
     sperling_wz: float
+    sperling_method: str = "classic"  # or "spectral" (random signals)
 
     def to_dict(self) -> dict:
         """The point's entry in ``simulate --json``'s ``comfort`` list.
@@ -284,10 +291,11 @@ class PointComfort:
             "a_wk_m_s2": self.a_wk,
             "a_wb_m_s2": self.a_wb,
             "sperling_wz": self.sperling_wz,
+            "sperling_method": self.sperling_method,
         }
 
 
-def comfort_figures(names, a: np.ndarray, dt: float) -> tuple[PointComfort, ...]:
+def comfort_figures(names, a: np.ndarray, dt: float, random: bool = False) -> tuple[PointComfort, ...]:
     """Unweighted, Wk- and Wb-weighted RMS and Sperling Wz of each column of `a`.
 
     Parameters
@@ -298,6 +306,11 @@ def comfort_figures(names, a: np.ndarray, dt: float) -> tuple[PointComfort, ...]
         Vertical accelerations of the points, m/s^2.
     dt : float
         s.
+    random : bool
+        The record is a stationary random signal: Wz in the spectral form
+        (:func:`sperling_spectral`, on the whole record's periodogram), which does not
+        depend on the record's length; otherwise the classic per-line sum
+        (:func:`sperling_index`), right for discrete harmonics.
 
     Returns
     -------
@@ -307,7 +320,14 @@ def comfort_figures(names, a: np.ndarray, dt: float) -> tuple[PointComfort, ...]
         return ()
     rms = np.sqrt(np.mean((a - a.mean(axis=0)) ** 2, axis=0))
     wk, wb = weighted_rms(a, dt, "Wk"), weighted_rms(a, dt, "Wb")
-    wz = sperling_index(a, dt)
+    if random:
+        N = a.shape[0]
+        G = 2.0 * np.abs(np.fft.rfft(a - a.mean(axis=0), axis=0)) ** 2 * dt / N  # one-sided periodogram
+        wz = sperling_spectral(np.fft.rfftfreq(N, dt), G)
+    else:
+        wz = sperling_index(a, dt)
+    method = "spectral" if random else "classic"
     return tuple(
-        PointComfort(str(n), float(r), float(k), float(b), float(z)) for n, r, k, b, z in zip(names, rms, wk, wb, wz)
+        PointComfort(str(n), float(r), float(k), float(b), float(z), method)
+        for n, r, k, b, z in zip(names, rms, wk, wb, wz)
     )

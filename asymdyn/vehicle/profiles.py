@@ -475,6 +475,9 @@ class RandomProfile(Sampled):
     seed: int = 0
     wavelength_min: Annotated[float, Field(gt=0)] = 1.0
     wavelength_max: Annotated[float, Field(gt=0)] = 100.0
+    # grid points per shortest wavelength: the profile is linear between them, which lowers
+    # the shortest waves' RMS by about (pi / points)^2 / 6 (2.6 % at 8, 0.16 % at 32)
+    points_per_wavelength: Annotated[int, Field(ge=4, le=256)] = 8
     # set by the scenario: the stretch to cover and which rail/track this is
     extent: tuple[float, float] = Field((0.0, 1000.0), exclude=True)
     side: Literal["left", "right"] = Field("left", exclude=True)
@@ -501,7 +504,7 @@ class RandomProfile(Sampled):
 
     def _grid(self):
         lo, hi = self.extent
-        ds = self.wavelength_min / 8.0
+        ds = self.wavelength_min / float(self.points_per_wavelength)
         length = max(hi - lo, 2 * self.wavelength_max)
         N = int(2 ** math.ceil(math.log2(length / ds)))
         n = np.fft.rfftfreq(N, ds)  # cycles/m

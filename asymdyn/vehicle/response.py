@@ -268,7 +268,8 @@ def simulate(
     if unilateral is not None:
         assessment = with_flights(assessment, unilateral.flights, scenario.speed)
     ds.attrs["valid_until_s"] = -1.0 if assessment.valid_until_s is None else assessment.valid_until_s
-    comfort = comfort_figures(point_names, data["point_acceleration"], scenario.dt) if points else ()
+    random = bool(scenario.left.random or (scenario.right is not None and scenario.right.random))
+    comfort = comfort_figures(point_names, data["point_acceleration"], scenario.dt, random) if points else ()
     return Response(system, scenario, ds, assessment, comfort)
 
 

@@ -169,7 +169,9 @@ class RunningSummary:
             weighted[w] = np.sqrt((H2[:, None] * G).sum(axis=0) * df)
         wz = sperling_spectral(f, G)
         return tuple(
-            PointComfort(str(name), float(rms[i]), float(weighted["Wk"][i]), float(weighted["Wb"][i]), float(wz[i]))
+            PointComfort(
+                str(name), float(rms[i]), float(weighted["Wk"][i]), float(weighted["Wb"][i]), float(wz[i]), "spectral"
+            )
             for i, name in enumerate(names)
         )
 

@@ -72,3 +72,29 @@ def test_the_spectral_sperling_index_of_a_sine_is_close_to_the_classic_one():
         f = np.fft.rfftfreq(len(t), dt)
         G = 2 * np.abs(np.fft.rfft(a)) ** 2 * dt / len(t)  # one-sided periodogram
         assert sperling_spectral(f, G) == pytest.approx(sperling_index(a, dt), rel=0.02)
+
+
+def test_the_spectral_sperling_index_does_not_depend_on_the_record_length():
+    """White noise, 20 to 1280 s: the classic per-line sum falls with the length (the
+    issue's 0.908 .. 0.740), the spectral form stays within 2 %."""
+    from asymdyn.vehicle.comfort import comfort_figures
+
+    rng = np.random.default_rng(3)
+    dt = 0.001
+    spectral, classic = [], []
+    for T in (20, 80, 320, 1280):
+        a = rng.normal(0.0, 0.05, (int(T / dt), 1))
+        (c,) = comfort_figures(["p"], a, dt, random=True)
+        assert c.sperling_method == "spectral"
+        spectral.append(c.sperling_wz)
+        classic.append(sperling_index(a[:, 0], dt))
+    assert max(spectral) / min(spectral) < 1.02
+    assert classic[0] / classic[-1] > 1.1  # what the classic sum does on a random record
+
+
+def test_sperling_lateral_breaks_are_where_its_pieces_meet():
+    from asymdyn.vehicle.comfort import sperling_factor
+
+    for f in (650 / 0.8) ** 0.25, 650**0.5:
+        lo, hi = sperling_factor(np.array([f * (1 - 1e-9), f * (1 + 1e-9)]), "lateral")
+        assert lo == pytest.approx(hi, rel=1e-6)

@@ -1,0 +1,401 @@
+"""Wheel loads on random track as a Gaussian process: their statistics from the response
+spectrum (``asymdyn random``).
+
+The model is linear and the standard spectra are Gaussian, so each wheel's load is
+``Q(t) = Q_s + X(t)`` with Q_s its static load (asymmetry included) and X a stationary
+Gaussian process whose one-sided PSD is ``G_X(f) = H(f) S(n) H(f)^* / v`` (n = f / v:
+:func:`asymdyn.vehicle.frequency.response_psd`, both rails and their coherence or
+cross-level, the unsprung ``m_w h''`` through ``-omega^2`` times the profile -- the
+profile's acceleration spectrum). From its spectral moments
+``m_j = integral (2 pi f)^j G_X df``:
+
+* ``sigma = sqrt(m0)``, the rate's ``sqrt(m2)``, the bandwidth ``eps = sqrt(1 - m2^2/(m0 m4))``;
+* the mean up-crossing rate ``nu0 = sqrt(m2/m0) / (2 pi)``;
+* Rice's rate of reaching the unloading level ``Q <= (1 - limit) Q0`` (Q0 the criterion's
+  reference): ``nu = nu0 exp(-a^2 / (2 sigma^2))``, ``a = Q_s - (1 - limit) Q0``, per
+  second and per km;
+* over a run of length L (time T = L / v), exceedances as a Poisson stream:
+  ``P = 1 - exp(-nu T)``;
+* the expected largest unloading over L from Davenport's extreme-value result for a
+  Gaussian process, ``E[max X] = sigma (sqrt(2 ln(nu0 T)) + 0.5772 / sqrt(2 ln(nu0 T)))``;
+* the 99.85th percentile of Q, ``Q_s + 2.968 sigma`` (EN 14363 evaluates that statistic
+  of Q on its track sections).
+
+**The band and why the integrals converge.** The profiles are generated between the
+wavelengths ``wavelength_max`` and ``wavelength_min`` (default 100 m and 1 m), and the
+spectra used here are the same, zero outside: the integrals run over
+``f = v / wavelength_max .. v / wavelength_min`` and are finite whatever the moment. They
+do depend on the short-wavelength end -- the unsprung term grows as ``omega^4 S`` and
+dominates m2 and m4 -- so the figures hold for the profile as specified, not for a
+rail with shorter wavelengths. The grid is geometric with ``200 / zeta_min`` points per
+decade (zeta_min the smallest damping ratio, at least 0.002), so that every resonance
+peak has 20 or more points across its half-power width; the trapezoidal rule on it
+converges to better than 1e-4 (a test doubles the points).
+
+Assumptions: linear (bilateral contact -- lift-off would end the Gaussian model, so
+a rate near the level ``Q = 0`` is an upper bound), Gaussian and stationary (a
+constant speed over homogeneous track).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+from scipy.special import ndtri
+
+from asymdyn.errors import InputError
+from asymdyn.vehicle.criteria import Reference, Unloading, axle_groups, axle_mean
+
+#: Davenport's constant (Euler's gamma) in the expected largest value of a Gaussian process.
+EULER_GAMMA = 0.5772156649015329
+
+#: The quantile EN 14363 evaluates on track sections (99.85 %): z = 2.968.
+QUANTILE = 0.9985
+
+
+@dataclass(frozen=True)
+class WheelStatistics:
+    """The load statistics of one wheel (see the module's docstring)."""
+
+    name: str
+    at: tuple[float, float]
+    static_load_n: float
+    reference_load_n: float
+    sigma_n: float
+    sigma_rate_n_s: float
+    bandwidth: float
+    upcrossing_rate_hz: float
+    exceedance_rate_hz: float
+    exceedance_rate_per_km: float
+    probability_over_length: float
+    expected_max_unloading_ratio: float
+    q_99_85_n: float
+
+    def to_dict(self) -> dict:
+        """The wheel's entry in ``random --json``.
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "name": self.name,
+            "at": list(self.at),
+            "static_load_n": self.static_load_n,
+            "reference_load_n": self.reference_load_n,
+            "sigma_n": self.sigma_n,
+            "sigma_rate_n_s": self.sigma_rate_n_s,
+            "bandwidth": self.bandwidth,
+            "upcrossing_rate_hz": self.upcrossing_rate_hz,
+            "exceedance_rate_hz": self.exceedance_rate_hz,
+            "exceedance_rate_per_km": self.exceedance_rate_per_km,
+            "probability_over_length": self.probability_over_length,
+            "expected_max_unloading_ratio": self.expected_max_unloading_ratio,
+            "q_99_85_n": self.q_99_85_n,
+        }
+
+
+@dataclass(frozen=True)
+class RandomTrackStatistics:
+    """Every wheel's load statistics on a random scenario over a run length."""
+
+    wheels: tuple[WheelStatistics, ...]
+    length_m: float
+    speed_m_s: float
+    limit: float
+    reference: str
+    band_hz: tuple[float, float]
+    frequencies: int
+    frequencies_hz: np.ndarray | None = None  # the grid, for the figure
+    psd: np.ndarray | None = None  # (F, n_wheels): the dynamic loads' one-sided PSD, N^2/Hz
+
+    @property
+    def worst(self) -> WheelStatistics:
+        """The wheel with the highest exceedance rate."""
+        return max(self.wheels, key=lambda w: (w.exceedance_rate_hz, w.expected_max_unloading_ratio))
+
+    @property
+    def risk_over_length(self) -> float:
+        """Probability that some wheel reaches the level over the length (Poisson, all wheels)."""
+        total = sum(w.exceedance_rate_hz for w in self.wheels)
+        return float(-np.expm1(-total * self.length_m / self.speed_m_s))
+
+    def to_dict(self) -> dict:
+        """The ``random --json`` document.
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "length_m": self.length_m,
+            "speed_m_s": self.speed_m_s,
+            "wheels": [w.to_dict() for w in self.wheels],
+            "worst_wheel": self.worst.name,
+            "limit": self.limit,
+            "reference": self.reference,
+            "risk_over_length": self.risk_over_length,
+            "band_hz": list(self.band_hz),
+            "frequencies": self.frequencies,
+        }
+
+    def describe(self) -> str:
+        """One line: the worst wheel and the risk over the length.
+
+        Returns
+        -------
+        str
+        """
+        w = self.worst
+        return (
+            f"worst wheel {w.name}: sigma {w.sigma_n / 1e3:.2f} kN, {w.exceedance_rate_per_km:.3g} exceedances "
+            f"of dQ/Q0 = {self.limit:g} per km, expected largest dQ/Q0 over {self.length_m / 1e3:g} km "
+            f"{w.expected_max_unloading_ratio:.3f}; risk over the length {self.risk_over_length:.3g}"
+        )
+
+
+def check_random(scenario) -> None:
+    """Refuse a scenario whose profiles are not both random.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Raises
+    ------
+    InputError
+        Naming the side and its shape.
+    """
+    for side in ("left", "right"):
+        prof = getattr(scenario, side)
+        if not prof.random:
+            raise InputError(
+                f"{side}.shape",
+                f"{prof.shape!r} is deterministic; the random-track statistics need a random profile "
+                "(iso8608, fra, ore-b176) under both sides",
+            )
+
+
+def frequency_grid(system, scenario) -> np.ndarray:
+    """The geometric grid over the profile's band at the scenario's speed (module docstring).
+
+    Parameters
+    ----------
+    system : System
+    scenario : Scenario
+
+    Returns
+    -------
+    ndarray (F,)
+        Hz.
+    """
+    from asymdyn.vehicle.modal import damped_modes
+
+    prof = scenario.left
+    v = scenario.speed
+    lo, hi = v / prof.wavelength_max, v / prof.wavelength_min
+    if not hi > lo:
+        raise InputError("left.wavelength_min", "must be shorter than wavelength_max: the band is empty")
+    zeta = 1.0
+    if system.damped:
+        dm = damped_modes(system)
+        zeta = float(np.clip(np.min(dm.damping_ratio), 0.002, 1.0))
+    per_decade = int(np.ceil(200 / zeta))
+    count = int(np.ceil(np.log10(hi / lo) * per_decade)) + 1
+    return np.geomspace(lo, hi, count)
+
+
+def wheel_load_statistics(
+    vehicle,
+    scenario,
+    length_m: float = 10_000.0,
+    limit: float | None = None,
+    reference: str | None = None,
+    unsprung: bool = True,
+    refine: int = 1,
+) -> RandomTrackStatistics:
+    """The wheel-load statistics of a vehicle on a random scenario (module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    scenario : Scenario
+        Both profiles random.
+    length_m : float
+        Run length L, m.
+    limit : float, optional
+        Unloading-ratio limit (default EN 14363's 0.6).
+    reference : {"axle", "wheel"}, optional
+        Q0 of the ratio (default the wheelset mean).
+    unsprung : bool
+        With each wheel's ``m_w h''``.
+    refine : int
+        Points of the frequency grid multiplied by this (a convergence check).
+
+    Returns
+    -------
+    RandomTrackStatistics
+
+    Examples
+    --------
+    >>> import asymdyn
+    >>> from asymdyn.vehicle.excitation import scenario_from_dict
+    >>> sc = scenario_from_dict({"speed": "160 km/h", "left": {"shape": "ore-b176", "level": "high"}})
+    >>> st = wheel_load_statistics(asymdyn.preset("paper-9dof"), sc, 10e3)
+    >>> 0 < st.worst.sigma_n < 0.2 * st.worst.static_load_n
+    True
+    """
+    from asymdyn.vehicle.assemble import assemble
+    from asymdyn.vehicle.frequency import outputs, response_psd
+    from asymdyn.vehicle.static import static_state
+
+    check_random(scenario)
+    if not length_m > 0:
+        raise InputError("--length", f"must be > 0 m, got {length_m!r}")
+    criterion = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
+    system = assemble(vehicle)
+    st = static_state(vehicle, system)
+    out = outputs(system, coordinates=False, wheels=True, unsprung=unsprung)
+    names = [n.removeprefix("wheel ") for n in out.names]
+    Qs = np.array([st.wheel_load(w) for w in names])
+    positions = np.array([next(w.at for w in st.wheels if w.name == name) for name in names])
+    Q0 = axle_mean(Qs, axle_groups(positions)) if criterion.reference == "axle" else Qs
+    f = frequency_grid(system, scenario)
+    if refine > 1:
+        f = np.geomspace(f[0], f[-1], (len(f) - 1) * refine + 1)
+    v = scenario.speed
+    G = response_psd(system, v, f, scenario.left.cross_spectrum, out)  # (F, wheels), N^2/Hz
+    w = 2 * np.pi * f[:, None]
+    m0, m2, m4 = (np.trapezoid(G * w**j, f, axis=0) for j in (0, 2, 4))
+    sigma = np.sqrt(m0)
+    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
+    a = Qs - (1 - criterion.limit) * Q0  # how far below its mean the level lies
+    nu = nu0 * np.exp(-(a**2) / (2 * m0))
+    T = length_m / v
+    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, np.e)))  # Davenport needs nu0 T > 1
+    expected_max = sigma * (lnT + EULER_GAMMA / lnT)
+    z = float(ndtri(QUANTILE))
+    wheels = tuple(
+        WheelStatistics(
+            name=str(names[j]),
+            at=(float(positions[j, 0]), float(positions[j, 1])),
+            static_load_n=float(Qs[j]),
+            reference_load_n=float(Q0[j]),
+            sigma_n=float(sigma[j]),
+            sigma_rate_n_s=float(np.sqrt(m2[j])),
+            bandwidth=float(np.sqrt(max(0.0, 1 - m2[j] ** 2 / (m0[j] * m4[j])))),
+            upcrossing_rate_hz=float(nu0[j]),
+            exceedance_rate_hz=float(nu[j]),
+            exceedance_rate_per_km=float(nu[j] / v * 1e3),
+            probability_over_length=float(-np.expm1(-nu[j] * T)),
+            expected_max_unloading_ratio=float((Q0[j] - Qs[j] + expected_max[j]) / Q0[j]),
+            q_99_85_n=float(Qs[j] + z * sigma[j]),
+        )
+        for j in range(len(names))
+    )
+    return RandomTrackStatistics(
+        wheels,
+        float(length_m),
+        float(v),
+        float(criterion.limit),
+        criterion.reference,
+        (float(f[0]), float(f[-1])),
+        len(f),
+        f,
+        G,
+    )
+
+
+@dataclass(frozen=True)
+class MonteCarloEstimate:
+    """The same figures measured on simulated histories (:func:`monte_carlo`).
+
+    Attributes
+    ----------
+    names : tuple of str
+    sigma_n, upcrossing_rate_hz, q_99_85_n : ndarray (n_wheels,)
+    exceedances : ndarray of int (n_wheels,)
+        Down-crossings of the unloading level.
+    seconds : float
+        Simulated time used (the transients left out).
+    """
+
+    names: tuple[str, ...]
+    sigma_n: np.ndarray
+    upcrossing_rate_hz: np.ndarray
+    q_99_85_n: np.ndarray
+    exceedances: np.ndarray
+    seconds: float
+
+
+def monte_carlo(
+    vehicle,
+    scenario,
+    seeds,
+    duration: float,
+    settle: float = 5.0,
+    limit: float | None = None,
+    reference: str | None = None,
+    unsprung: bool = True,
+) -> MonteCarloEstimate:
+    """Wheel-load statistics from time simulations over random-profile seeds, the
+    independent route to :func:`wheel_load_statistics`.
+
+    Each seed draws both rails anew (the same spectra); the first `settle` seconds of
+    each run (the start from rest) are left out; sigma and the mean up-crossings are
+    taken about each wheel's static load.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    scenario : Scenario
+        Random profiles; their seeds are replaced.
+    seeds : sequence of int
+    duration : float
+        s per seed.
+    settle : float
+        s left out at the start of each run.
+    limit, reference, unsprung
+        As :func:`wheel_load_statistics`.
+
+    Returns
+    -------
+    MonteCarloEstimate
+    """
+    from asymdyn.vehicle.response import simulate
+
+    check_random(scenario)
+    crit = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
+    X, ups, seconds, kept, exceed = [], 0, 0.0, [], 0
+    names: tuple[str, ...] = ()
+    for seed in seeds:
+        sc = scenario.model_copy(
+            update={
+                "duration": duration,
+                "left": scenario.left.model_copy(update={"seed": int(seed)}),
+                "right": scenario.right.model_copy(update={"seed": int(seed)}),
+            }
+        )
+        r = simulate(vehicle, sc, outputs=["wheel_load"], limit=crit.limit, reference=crit.reference, unsprung=unsprung)
+        ds = r.dataset
+        names = tuple(str(w) for w in ds.wheel.values)
+        k0 = int(round(settle / sc.dt))
+        Q = ds.wheel_load.values[k0:]
+        x = Q - ds.static_wheel_load.values
+        ups = ups + ((x[:-1] < 0) & (x[1:] >= 0)).sum(axis=0)
+        level = np.array([(1 - crit.limit) * w.reference_load_n for w in r.assessment.wheels])
+        exceed = exceed + ((Q[:-1] >= level) & (Q[1:] < level)).sum(axis=0)
+        seconds += (len(Q) - 1) * sc.dt
+        X.append(x)
+        kept.append(Q)
+    x = np.concatenate(X)
+    return MonteCarloEstimate(
+        names,
+        np.sqrt(np.mean(x**2, axis=0)),
+        np.asarray(ups) / seconds,
+        np.quantile(np.concatenate(kept), QUANTILE, axis=0),
+        np.asarray(exceed),
+        seconds,
+    )

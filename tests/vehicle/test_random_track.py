@@ -1,0 +1,82 @@
+"""Wheel-load statistics on random track: the spectral route against Monte Carlo."""
+
+import numpy as np
+import pytest
+
+from asymdyn import preset
+from asymdyn.errors import InputError
+from asymdyn.vehicle.excitation import scenario_from_dict
+from asymdyn.vehicle.random_track import monte_carlo, wheel_load_statistics
+
+ORE = {"speed": "160 km/h", "dt": 0.001, "left": {"shape": "ore-b176", "level": "high", "points_per_wavelength": 32}}
+
+
+def test_the_grid_has_converged():
+    v, sc = preset("paper-9dof-asymmetric"), scenario_from_dict(ORE)
+    a, b = wheel_load_statistics(v, sc), wheel_load_statistics(v, sc, refine=2)
+    for x, y in zip(a.wheels, b.wheels):
+        assert x.sigma_n == pytest.approx(y.sigma_n, rel=1e-6)
+        assert x.upcrossing_rate_hz == pytest.approx(y.upcrossing_rate_hz, rel=1e-6)
+        assert x.bandwidth == pytest.approx(y.bandwidth, rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    "vehicle, doc",
+    [
+        ("paper-9dof-asymmetric", ORE),
+        (
+            "paper-9dof",
+            {"speed": "120 km/h", "dt": 0.001, "left": {"shape": "fra", "class": 5, "points_per_wavelength": 32}},
+        ),
+    ],
+)
+def test_spectral_statistics_agree_with_monte_carlo(vehicle, doc):
+    """4 seeds x 100 s (about 10^4 mean up-crossings per wheel): sigma within 2 %, the
+    up-crossing rate within 3 standard errors of a Poisson count, the 99.85th percentile
+    of Q within 2 %. The profiles are drawn on 32 points per shortest wavelength: on the
+    default 8 the linear interpolation between points takes 1.7 % off sigma (measured
+    over 16 seeds), a bias of the time route, not of the spectral one."""
+    v, sc = preset(vehicle), scenario_from_dict(doc)
+    spec = wheel_load_statistics(v, sc)
+    mc = monte_carlo(v, sc, seeds=range(4), duration=105.0)
+    for j, w in enumerate(spec.wheels):
+        assert mc.names[j] == w.name
+        assert mc.sigma_n[j] == pytest.approx(w.sigma_n, rel=0.02)
+        count = w.upcrossing_rate_hz * mc.seconds
+        assert abs(mc.upcrossing_rate_hz[j] * mc.seconds - count) <= 3 * np.sqrt(count)
+        assert mc.q_99_85_n[j] == pytest.approx(w.q_99_85_n, rel=0.02)
+
+
+def test_a_deterministic_scenario_is_refused_by_name():
+    sc = scenario_from_dict({"speed": 30, "left": {"shape": "cosine-bump", "start": 5, "length": 6, "height": 0.01}})
+    with pytest.raises(InputError, match="left.shape: 'cosine-bump' is deterministic"):
+        wheel_load_statistics(preset("paper-9dof"), sc)
+    with pytest.raises(InputError, match="--length"):
+        wheel_load_statistics(preset("paper-9dof"), scenario_from_dict(ORE), length_m=0.0)
+
+
+def test_the_random_command_and_its_bad_input(tmp_path, capsys):
+    import json
+
+    from asymdyn.cli import main
+
+    scen = "examples/vehicles/random-track.toml"
+    with pytest.raises(SystemExit) as exc:
+        main(["random", "paper-9dof-asymmetric", scen, "--length", "5 km", "--json", "--plot", str(tmp_path / "r.png")])
+    doc = json.loads(capsys.readouterr().out)
+    assert exc.value.code == 0 and (tmp_path / "r.png").stat().st_size > 1000
+    assert doc["length_m"] == 5000.0 and doc["reference"] == "axle" and len(doc["wheels"]) == 8
+    keys = {"name", "at", "static_load_n", "sigma_n", "upcrossing_rate_hz", "exceedance_rate_per_km"}
+    keys |= {"probability_over_length", "expected_max_unloading_ratio", "q_99_85_n"}
+    assert keys <= set(doc["wheels"][0])
+    assert doc["worst_wheel"] in {w["name"] for w in doc["wheels"]} and 0 <= doc["risk_over_length"] < 1
+    for args, field in [
+        (["paper-9dof", "bump-left"], "left.shape"),
+        (["paper-9dof", scen, "--length", "-1 km"], "--length"),
+        (["paper-9dof", scen, "--length", "3 kg"], "--length"),
+        (["paper-9dof", scen, "--length", "0"], "--length"),
+    ]:
+        with pytest.raises(SystemExit) as exc:
+            main(["random", *args])
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and err.startswith(f"asymdyn: error: {field}") and "Traceback" not in err
