@@ -151,7 +151,7 @@ def output_maps(
     >>> s = assemble(preset("paper-9dof"))
     >>> m = output_maps(s, [], np.zeros(8), np.zeros(12), True)
     >>> m["wheel_load"].coef.shape           # 8 wheels on (q, q', q'', h, h', h'')
-    (8, 75)
+    (8, 51)
     """
     n, ns = system.n, len(system.supports)
     width = 3 * n + 3 * ns
