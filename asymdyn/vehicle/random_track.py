@@ -39,6 +39,7 @@ constant speed over homogeneous track).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import cast
 
@@ -274,7 +275,7 @@ def wheel_load_statistics(
     a = Qs - (1 - criterion.limit) * Q0  # how far below its mean the level lies
     nu = nu0 * np.exp(-(a**2) / (2 * m0))
     T = length_m / v
-    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, np.e)))  # Davenport needs nu0 T > 1
+    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1
     expected_max = sigma * (lnT + EULER_GAMMA / lnT)
     z = float(ndtri(QUANTILE))
     wheels = tuple(
