@@ -36,6 +36,7 @@ def main() -> None:
     sc = with_extent(sc, X.min() - 1, 30.0 * t[-1] + X.max() + 1)
     h, hd, _ = support_inputs(sc, s.supports, t)
 
+    foh_response(s, t, h, hd)  # untimed: loads the compiled kernel and touches the memory
     t0 = time.perf_counter()
     r = foh_response(s, t, h, hd)
     t_ours = time.perf_counter() - t0
@@ -66,7 +67,7 @@ def main() -> None:
 
     N = len(t)
     print(f"damped 9-DOF coach, {N:,} time steps of {dt * 1e3:g} ms, {len(s.supports)} support inputs")
-    print(f"  asymdyn exact FOH (modal lfilter): {t_ours:8.3f} s  {N / t_ours:14,.0f} steps/s")
+    print(f"  asymdyn exact FOH (compiled modal): {t_ours:8.3f} s  {N / t_ours:14,.0f} steps/s")
     print(
         f"  scipy.signal.lsim (FOH):           {t_lsim:8.3f} s  {N / t_lsim:14,.0f} steps/s   ratio {t_lsim / t_ours:6.1f} x"
     )

@@ -144,6 +144,7 @@ def modal_outputs(
     qd0: np.ndarray | None = None,
     sink: Callable[[int, dict[str, np.ndarray]], None] | None = None,
     store: bool = True,
+    overlap: bool = False,
 ) -> dict[str, np.ndarray]:
     """Outputs ``y = G (q, q', q'', h, h', h'') + c`` of the exact response, chunk by chunk.
 
@@ -168,6 +169,10 @@ def modal_outputs(
         Called with every chunk's outputs (a streaming consumer).
     store : bool
         Keep the whole histories (False: only the sink sees them).
+    overlap : bool
+        Form the next chunk's inputs and recursion on a second thread while this one
+        forms the outputs (pays when the sink has work of its own and BLAS runs on one
+        thread: the streamed runs; measured slower when the products are the work).
 
     Returns
     -------
@@ -204,23 +209,31 @@ def modal_outputs(
         Sc[:, -1] = 1.0
         return Sc
 
+    def consume(k0: int, Sc: np.ndarray) -> None:
+        """The outputs over the chunk from k0: one product each, then the sink."""
+        k1 = k0 + len(Sc)
+        chunk = {}
+        for name, G in GT.items():
+            y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
+            chunk[name] = np.matmul(Sc, G, out=y)
+        if sink is not None:
+            sink(k0, chunk)
+
+    starts = list(range(0, N, RESPONSE_CHUNK))  # chunks of time, not time steps: each pass is vectorised
+    if not overlap:
+        for k0 in starts:
+            consume(k0, produce(k0))
+        return out
     # two stages on two cores: a thread forms the next chunk's inputs and runs the
-    # recursion (compiled, without the GIL) while this one forms the outputs (BLAS) and
-    # feeds the sink; the recursion stays in order
-    starts = list(range(0, N, RESPONSE_CHUNK))
+    # recursion (compiled, without the GIL) while this one forms the outputs and feeds the
+    # sink; the recursion stays in order
     with ThreadPoolExecutor(max_workers=1) as pool:
         pending = pool.submit(produce, 0)
         for i, k0 in enumerate(starts):
             Sc = pending.result()
             if i + 1 < len(starts):
                 pending = pool.submit(produce, starts[i + 1])
-            k1 = k0 + len(Sc)
-            chunk = {}
-            for name, G in GT.items():
-                y = out[name][k0:k1] if store else np.empty((k1 - k0, G.shape[1]))
-                chunk[name] = np.matmul(Sc, G, out=y)
-            if sink is not None:
-                sink(k0, chunk)
+            consume(k0, Sc)
     return out
 
 

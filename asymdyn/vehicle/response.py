@@ -199,7 +199,7 @@ def simulate(
         # the chunks' products are small: on one BLAS thread they leave the other core to
         # the stage that forms the next chunk (measured: 3.3 against 2.7 million steps/s)
         with threadpool_limits(1, user_api="blas"):
-            modal_outputs(system, N, dt, inputs, linear, q0, qd0, sink=summary.update, store=False)
+            modal_outputs(system, N, dt, inputs, linear, q0, qd0, sink=summary.update, store=False, overlap=True)
         data: dict[str, np.ndarray] = {}
     elif contact == "unilateral":
         from asymdyn.vehicle.contact import unilateral_response
