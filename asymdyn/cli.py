@@ -369,6 +369,13 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     "--workers", type=int, default=None, callback=_at_least(1), help="run on a local Dask cluster of N worker processes"
 )
 @click.option("--scheduler", default=None, help="run on an existing Dask cluster (scheduler address)")
+@click.option(
+    "--risk",
+    default=None,
+    help="with --criterion random: the accepted rate of reaching the --limit level, '1e-4/km', or a probability "
+    "over --length, '1e-3/run'",
+)
+@click.option("--length", default="10 km", show_default=True, help="the run of a '/run' risk (a length with units)")
 @_unsprung_option
 @_contact_option
 def asymmetry_cmd(
@@ -386,6 +393,8 @@ def asymmetry_cmd(
     resume,
     workers,
     scheduler,
+    risk,
+    length,
     no_unsprung,
     contact,
 ):
@@ -423,7 +432,12 @@ def asymmetry_cmd(
     space = ParameterSpace(_vehicle(vehicle), sc, unsprung=not no_unsprung, contact=contact)
     for p in params:
         space.check(p)
-    criterion = CRITERIA[criterion](limit=limit, reference=reference)
+    if criterion == "random":  # the risk is its limit; --limit the dQ/Q0 level counted
+        criterion = CRITERIA[criterion](limit=_risk_per_km(risk, length), level=limit, reference=reference)
+    elif risk is not None:
+        raise InputError("--risk", f"belongs to --criterion random, not {criterion}")
+    else:
+        criterion = CRITERIA[criterion](limit=limit, reference=reference)
     kw = dict(
         store=out_dir, resume=resume, workers=workers, scheduler=scheduler, criterion=criterion, progress=not as_json
     )
@@ -690,6 +704,38 @@ def twist_cmd(vehicle, as_json, plot, limit, reference, body_twist, bogie_twist)
         return
     out.print(tables.twist_table(result))
     out.print(result.describe())
+
+
+def _risk_per_km(risk: str | None, length: str) -> float:
+    """'1e-4/km' -> 1e-4; '1e-3/run' over --length -> the Poisson rate per km."""
+    import re
+
+    from asymdyn.units import LENGTH, to_si
+
+    if risk is None:
+        raise InputError("--risk", "is required with --criterion random: '1e-4/km' or '1e-3/run'")
+    m = re.fullmatch(r"\s*([0-9.eE+-]+)\s*(?:/|per)\s*(km|run)\s*", risk)
+    if not m:
+        raise InputError(
+            "--risk", f"expected a rate per km ('1e-4/km') or a probability per run ('1e-3/run'), got {risk!r}"
+        )
+    try:
+        value = float(m.group(1))
+    except ValueError:
+        raise InputError("--risk", f"{m.group(1)!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InputError("--risk", f"must be > 0, got {risk!r}")
+    if m.group(2) == "km":
+        return value
+    if not value < 1:
+        raise InputError("--risk", f"a probability per run must be < 1, got {value:g}")
+    try:
+        km = to_si(length, LENGTH) / 1e3
+    except ValueError as exc:
+        raise InputError("--length", f"expected a length such as '10 km', got {length!r} ({exc})") from None
+    if not (np.isfinite(km) and km > 0):
+        raise InputError("--length", f"must be a length > 0, got {length!r}")
+    return float(-np.log1p(-value) / km)
 
 
 @cli.command("random")

@@ -31,7 +31,10 @@ from asymdyn.vehicle.criteria import Criterion, Unloading
 
 def _criterion_key(criterion: Criterion) -> list:
     """What of a criterion changes the table's figures (its limit does not)."""
-    return [criterion.name, getattr(criterion, "reference", "")]
+    key = [criterion.name, getattr(criterion, "reference", "")]
+    if hasattr(criterion, "level"):  # the random criterion: the dQ/Q0 level its rates count
+        key.append(criterion.level)
+    return key
 
 
 def fingerprint(space: ParameterSpace, paths, values: np.ndarray, criterion: Criterion) -> str:

@@ -65,18 +65,23 @@ def plot_map(result, path) -> Path:
         The file written.
     """
     fig, ax = plt.subplots(figsize=(7, 5.5))
-    R = np.ma.masked_invalid(result.worst_ratio)
+    label = f"max {result.label}"
+    values, limit = result.worst_ratio, result.limit
+    if result.label != "dQ/Q0":  # a rate spanning decades (random track): drawn as its log10
+        values, limit = np.log10(np.maximum(values, 1e-300)), np.log10(limit)
+        label = f"log10 {label}"
+    R = np.ma.masked_invalid(values)
     cs = ax.contourf(result.a, result.b, R, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=ax, label="max dQ/Q0")
-    if np.nanmin(result.worst_ratio) < result.limit < np.nanmax(result.worst_ratio):
-        ax.contour(result.a, result.b, R, levels=[result.limit], colors="red", linewidths=2)
+    fig.colorbar(cs, ax=ax, label=label)
+    if np.nanmin(values) < limit < np.nanmax(values):
+        ax.contour(result.a, result.b, R, levels=[limit], colors="red", linewidths=2)
     ax.plot(*result.current, "w*", ms=14, mec="black", label="current vehicle")
     if result.contact_lost.any():
         A, B = np.meshgrid(result.a, result.b)
         ax.plot(A[result.contact_lost], B[result.contact_lost], "rx", ms=4, label="contact lost")
     ax.set_xlabel(result.params[0])
     ax.set_ylabel(result.params[1])
-    ax.set_title(f"safe region: max dQ/Q0 <= {result.limit:g} (red contour)")
+    ax.set_title(f"safe region: max {result.label} <= {result.limit:g} (red contour)", fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     return save_figure(fig, path)

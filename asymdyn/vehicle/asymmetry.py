@@ -304,6 +304,8 @@ def evaluate(
                 "is a static test with no scenario: vary the vehicle's numbers",
             )
         return _evaluate_static(space, paths, values, vvals, reasons, criterion, progress)
+    if hasattr(criterion, "spectral_rates"):
+        return _evaluate_random(space, paths, values, vvals, reasons, sc_cols, criterion, progress, threads)
     X = np.array([s.at[0] for s in top.supports])
     base = space.scenario
     speeds = values[:, paths.index("speed")] if "speed" in paths else np.array([base.speed])
@@ -315,12 +317,7 @@ def evaluate(
     # the support; a ground damper follows its wheel's support)
     sup_cols = _support_position_columns(space)
     positions = vvals[:, sup_cols]  # (B, n_supports, 2)
-    # group the valid variants by scenario and support positions (one set of inputs per group)
-    groups: dict = {}
-    for i in valid:
-        key = (tuple(values[i, sc_cols]), positions[i].tobytes())
-        groups.setdefault(key, []).append(i)
-    for (key, _), members in groups.items():
+    for (key, _), members in _input_groups(values, valid, sc_cols, positions).items():
         sc = space.scenario_for([paths[j] for j in sc_cols], key) if sc_cols else base
         sc = with_extent(sc, X.min() - 1.0, sc.speed * t[-1] + X.max() + 1.0)
         pos = positions[members[0]]
@@ -338,6 +335,44 @@ def evaluate(
         with ThreadPoolExecutor(max_workers=threads) as pool:
             for idx, ex in zip(batches, pool.map(run, batches)):
                 rec.add(idx, ex, criterion, t, sc.speed)
+    return rec.table(paths, values, reasons, len(valid))
+
+
+def _input_groups(values, valid, sc_cols, positions) -> dict:
+    """The valid variants grouped by scenario values and support positions (one set of
+    inputs per group)."""
+    groups: dict = {}
+    for i in valid:
+        key = (tuple(values[i, sc_cols]), positions[i].tobytes())
+        groups.setdefault(key, []).append(i)
+    return groups
+
+
+def _evaluate_random(space, paths, values, vvals, reasons, sc_cols, criterion, progress, threads) -> VariantTable:
+    """:func:`evaluate` for the random-track criterion: the exceedance rates through each
+    variant's response spectrum, batched, no time simulation."""
+    from asymdyn.vehicle.assemble import assemble
+    from asymdyn.vehicle.random_track import check_random, frequency_grid
+
+    top = space.top
+    rec = _Figures(values.shape[0], progress, space.contact)
+    valid = np.nonzero(reasons == "")[0]
+    positions = vvals[:, _support_position_columns(space)]
+    system = assemble(top.vehicle)
+    for (key, _), members in _input_groups(values, valid, sc_cols, positions).items():
+        sc = space.scenario_for([paths[j] for j in sc_cols], key) if sc_cols else space.scenario
+        check_random(sc)
+        f = frequency_grid(system, sc)
+        x = positions[members[0]][:, 0]
+        members = np.array(members)
+        batches = [members[k0 : k0 + BATCH_SUB] for k0 in range(0, len(members), BATCH_SUB)]
+
+        def run(idx, sc=sc, f=f, x=x):
+            return criterion.spectral_rates(top, vvals[idx], sc, x, space.unsprung, f)
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            for idx, (rate, Qs) in zip(batches, pool.map(run, batches)):
+                rec.add_figures(idx, rate, top.wheels, Qs)
     return rec.table(paths, values, reasons, len(valid))
 
 
@@ -373,6 +408,15 @@ class _Figures:
         self.out["t"][idx], self.out["s"][idx] = tw, speed * tw + ex.positions[w, 0]
         self.wheel[idx] = np.array(ex.wheels, dtype=object)[w]
         self.lost[idx] = np.any(ex.contact_lost, axis=1)
+        if self.progress:
+            self.progress(len(idx))
+
+    def add_figures(self, idx, value: np.ndarray, wheels, loads: np.ndarray) -> None:
+        """A pass of figures that come with no time history (the random criterion)."""
+        w = np.argmax(value, axis=1)
+        rows = np.arange(len(idx))
+        self.out["ratio"][idx], self.out["min"][idx] = value[rows, w], loads[rows, w]
+        self.wheel[idx] = np.array(wheels, dtype=object)[w]
         if self.progress:
             self.progress(len(idx))
 
@@ -502,7 +546,11 @@ class PermissibleRange:
             return head
         lines = [head]
         for end, c in zip(("lower", "upper"), self.critical):
-            if c:
+            if c and not np.isfinite(c["t_worst_s"]):  # a figure with no time history (random track)
+                lines.append(
+                    f"  {end} end {c['value']:.5g}: wheel {c['wheel']}, {self.label} = {c['max_unloading_ratio']:.3g}"
+                )
+            elif c:
                 lines.append(
                     f"  {end} end {c['value']:.5g}: wheel {c['wheel']}, {self.label} = "
                     f"{c['max_unloading_ratio']:.3f} at t = {c['t_worst_s']:.3f} s, s = {c['s_worst_m']:.2f} m"

@@ -14,6 +14,8 @@ per wheel the static load and the smallest and largest load with their times.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from asymdyn.compiled import modal_scan
@@ -81,27 +83,8 @@ def wheel_load_extremes(
     """
     values = np.atleast_2d(values)
     B = values.shape[0]
-    mats = assemble_batch(top.vehicle, values, top.layout)
-    M, C, K = mats.M, mats.C, mats.K
-    n = M.shape[-1]
-    Bk = np.einsum("bsi,bs,sj->bij", mats.spring_rows, mats.k, top.S)
-    Bc = np.einsum("bsi,bs,sj->bij", mats.damper_rows, mats.c, top.Sd)
-    Gk, Q0 = _static(top, values, mats, gravity)
-    Gc = top.Wd[None] * mats.c[:, None, :]
-    # state (q, p = M q' - B_c h): exact for h linear between samples
-    Mi = np.linalg.inv(M)
-    A = np.zeros((B, 2 * n, 2 * n))
-    A[:, :n, n:] = Mi
-    A[:, n:, :n] = -K
-    A[:, n:, n:] = -C @ Mi
-    Bm = np.concatenate([Mi @ Bc, Bk - C @ Mi @ Bc], axis=1)
-    lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)
-    # dynamic wheel load Q - Q0 = -Gk (A_s q - S h) - Gc (A_d q' - S_d h'),  q' = M^-1 (p + B_c h)
-    GcAdMi = Gc @ mats.damper_rows @ Mi
-    Cx = np.concatenate([-Gk @ mats.spring_rows, -GcAdMi], axis=2)
-    Dh = Gk @ top.S - GcAdMi @ Bc
-    Dhd = Gc @ top.Sd
+    ss = _modal_state_space(top, values, gravity)
+    n, Bc, Q0, lam, V, W, Bm, Cx, Dh, Dhd = ss.n, ss.Bc, ss.Q0, ss.lam, ss.V, ss.W, ss.Bm, ss.Cx, ss.Dh, ss.Dhd
     hT = np.swapaxes(h, 1, 2)  # (B or 1, ns, N)
     x0 = np.concatenate([np.zeros((B, n)), -(Bc @ hT[:, :, :1])[..., 0] * np.ones((B, 1))], axis=1)
     z0 = np.einsum("bmi,bi->bm", W, x0)
@@ -193,6 +176,41 @@ def wheel_load_extremes(
     return WheelLoadExtremes(top.wheels, top.positions, Q0, qmin, qmax, amin, amax)
 
 
+def _modal_state_space(top: Topology, values: np.ndarray, gravity: float) -> SimpleNamespace:
+    """The variants' state space in (q, p = M q' - B_c h) -- exact for h linear between
+    samples -- diagonalised, with the dynamic wheel load as its output:
+    ``Q - Q0 = Cx x + Dh h + Dhd h'`` (``-Gk (A_s q - S h) - Gc (A_d q' - S_d h')``,
+    ``q' = M^-1 (p + B_c h)``)."""
+    B = values.shape[0]
+    mats = assemble_batch(top.vehicle, values, top.layout)
+    M, C, K = mats.M, mats.C, mats.K
+    n = M.shape[-1]
+    Bk = np.einsum("bsi,bs,sj->bij", mats.spring_rows, mats.k, top.S)
+    Bc = np.einsum("bsi,bs,sj->bij", mats.damper_rows, mats.c, top.Sd)
+    Gk, Q0 = _static(top, values, mats, gravity)
+    Gc = top.Wd[None] * mats.c[:, None, :]
+    Mi = np.linalg.inv(M)
+    A = np.zeros((B, 2 * n, 2 * n))
+    A[:, :n, n:] = Mi
+    A[:, n:, :n] = -K
+    A[:, n:, n:] = -C @ Mi
+    Bm = np.concatenate([Mi @ Bc, Bk - C @ Mi @ Bc], axis=1)
+    lam, V = np.linalg.eig(A)
+    GcAdMi = Gc @ mats.damper_rows @ Mi
+    return SimpleNamespace(
+        n=n,
+        Bc=Bc,
+        Q0=Q0,
+        lam=lam,
+        V=V,
+        W=np.linalg.inv(V),
+        Bm=Bm,
+        Cx=np.concatenate([-Gk @ mats.spring_rows, -GcAdMi], axis=2),
+        Dh=Gk @ top.S - GcAdMi @ Bc,
+        Dhd=Gc @ top.Sd,
+    )
+
+
 def _static(top: Topology, values: np.ndarray, mats, gravity: float) -> tuple[np.ndarray, np.ndarray]:
     """Gk (B, nw, ns), the stiffness of the springs on each wheel, and the static wheel
     loads Q0 (B, nw): ``K q0 = -m g`` on the heave coordinates, unsprung masses added."""
@@ -246,3 +264,76 @@ def _join(qmin, qmax, amin, amax, Qf, k1):
     amin = np.where(fmin < qmin, Qf.argmin(axis=-1) + k1, amin)
     amax = np.where(fmax > qmax, Qf.argmax(axis=-1) + k1, amax)
     return np.minimum(qmin, fmin), np.maximum(qmax, fmax), amin, amax
+
+
+def wheel_load_spectra(
+    top: Topology,
+    values: np.ndarray,
+    supports_x: np.ndarray,
+    speed: float,
+    f: np.ndarray,
+    cross_spectrum,
+    unsprung: bool = True,
+    gravity: float = GRAVITY,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Static wheel loads and the one-sided PSD of the dynamic loads of a batch of
+    variants on random track, through their modes (no time simulation).
+
+    ``Q - Q0 = C V diag(1 / (i omega - lambda)) W B h + (D_h + i omega D_h' - omega^2 D_u) h``
+    with ``h_j = w_js e^(i Omega X_j) Z_s`` (Omega = omega / v): the same model as
+    :func:`asymdyn.vehicle.frequency.response_psd`, batched over the variants.
+
+    Parameters
+    ----------
+    top : Topology
+    values : ndarray (B, P)
+    supports_x : ndarray (n_supports,)
+        X of the supports, m.
+    speed : float
+        m/s.
+    f : ndarray (F,)
+        Hz.
+    cross_spectrum : callable n -> (F, 2, 2)
+        The rails' one-sided cross-spectral matrix, m^2/(cycles/m).
+    unsprung : bool
+        With the wheels' ``m_w h''``.
+    gravity : float
+
+    Returns
+    -------
+    Q0 : ndarray (B, n_wheels)
+        Static loads, N.
+    G : ndarray (B, F, n_wheels)
+        PSD of Q - Q0, N^2/Hz.
+    """
+    values = np.atleast_2d(values)
+    B = values.shape[0]
+    ss = _modal_state_space(top, values, gravity)
+    n, Q0, lam, V, W, Bm, Cx, Dh, Dhd = ss.n, ss.Q0, ss.lam, ss.V, ss.W, ss.Bm, ss.Cx, ss.Dh, ss.Dhd
+    masses = np.where(top.unsprung_cols >= 0, values[:, np.maximum(top.unsprung_cols, 0)], 0.0)
+    Du = masses[:, :, None] * top.Su[None] if unsprung else np.zeros_like(Dh)
+    CV, WB = Cx @ V, W @ Bm  # (B, nw, 2n), (B, 2n, ns)
+    w = 2 * np.pi * np.asarray(f, dtype=float)
+    Om = w / speed
+    Y = np.array([s.at[1] for s in top.supports])
+    side = np.column_stack(
+        [np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5)), np.where(Y < 0, 1.0, np.where(Y > 0, 0.0, 0.5))]
+    )
+    P = np.exp(1j * Om[:, None] * supports_x[None, :])[:, :, None] * side[None]  # (F, ns, 2)
+    F = len(w)
+    P2 = np.ascontiguousarray(P.transpose(1, 0, 2).reshape(len(supports_x), 2 * F))  # columns (f, side)
+    w2 = np.repeat(w, 2)  # the frequency of each column
+    # every product is one BLAS call over all frequencies: (B, rows, ns) @ (ns, 2F)
+    R = (WB @ P2).reshape(B, 2 * n, F, 2)  # modal inputs
+    R *= (1.0 / (1j * w[None, None, :] - lam[:, :, None]))[..., None]
+    # the direct terms D_h + i omega D_h' - omega^2 D_u as one product: the frequency factors
+    # go with the (shared) profile columns, not with every variant
+    Pd = np.concatenate([P2, (1j * w2) * P2, -(w2**2) * P2])  # (3 ns, 2F)
+    Hs = CV @ R.reshape(B, 2 * n, 2 * F) + np.concatenate([Dh, Dhd, Du], axis=2) @ Pd  # (B, nw, 2F)
+    Hs = Hs.reshape(B, -1, F, 2)
+    S = cross_spectrum(f / speed) / speed  # (F, 2, 2), per Hz; real and symmetric
+    H0, H1 = Hs[..., 0], Hs[..., 1]
+    G = S[:, 0, 0] * (H0.real**2 + H0.imag**2) + S[:, 1, 1] * (H1.real**2 + H1.imag**2)
+    G += 2 * S[:, 0, 1] * (H0 * H1.conj()).real
+    G = np.swapaxes(G, 1, 2)  # (B, F, nw)
+    return Q0, G

@@ -374,7 +374,54 @@ class TwistUnloading(Unloading):
 
 #: The criteria by name, for ``asymmetry --criterion``; each is built as ``cls(limit=..., reference=...)``.
 #: One with a ``static_extremes(top, values)`` method is evaluated without a scenario.
-CRITERIA: dict[str, type] = {"unloading": Unloading, "twist": TwistUnloading}
+@dataclass(frozen=True)
+class RandomUnloading(Unloading):
+    """The rate of reaching the unloading level on random track, per km: safe while at or
+    below the risk (``limit``); through the response spectrum, no time simulation
+    (:mod:`asymdyn.vehicle.random_track`).
+
+    Parameters
+    ----------
+    limit : float
+        The risk: exceedances of the level per km.
+    level : float
+        The dQ/Q0 whose exceedance is counted (EN 14363's 0.6).
+    reference : {"axle", "wheel"}
+    """
+
+    name: str = "random"
+    label: str = "exceedances of the unloading level per km"
+    level: float = UNLOADING_LIMIT
+
+    def spectral_rates(self, top, values: np.ndarray, scenario, supports_x: np.ndarray, unsprung: bool, f):
+        """The exceedance rate per km of every variant's wheels, and their static loads.
+
+        Parameters
+        ----------
+        top : Topology
+        values : ndarray (B, P)
+        scenario : Scenario
+            Random profiles.
+        supports_x : ndarray (n_supports,)
+        unsprung : bool
+        f : ndarray (F,)
+            The frequency grid, Hz.
+
+        Returns
+        -------
+        rate, static : ndarray (B, n_wheels)
+            Per km; N.
+        """
+        from asymdyn.vehicle.batch import wheel_load_spectra
+        from asymdyn.vehicle.random_track import gaussian_figures
+
+        Qs, G = wheel_load_spectra(top, values, supports_x, scenario.speed, f, scenario.left.cross_spectrum, unsprung)
+        Q0 = axle_mean(Qs, axle_groups(top.positions)) if self.reference == "axle" else Qs
+        g = gaussian_figures(f, G, Qs, Q0, self.level, scenario.speed, 1e3)
+        return g["rate"] / scenario.speed * 1e3, Qs
+
+
+CRITERIA: dict[str, type] = {"unloading": Unloading, "twist": TwistUnloading, "random": RandomUnloading}
 
 
 def is_safe(value: npt.ArrayLike, limit: float, contact_lost: npt.ArrayLike) -> np.ndarray:

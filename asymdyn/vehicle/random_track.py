@@ -27,10 +27,11 @@ spectra used here are the same, zero outside: the integrals run over
 ``f = v / wavelength_max .. v / wavelength_min`` and are finite whatever the moment. They
 do depend on the short-wavelength end -- the unsprung term grows as ``omega^4 S`` and
 dominates m2 and m4 -- so the figures hold for the profile as specified, not for a
-rail with shorter wavelengths. The grid is geometric with ``200 / zeta_min`` points per
-decade (zeta_min the smallest damping ratio, at least 0.002), so that every resonance
-peak has 20 or more points across its half-power width; the trapezoidal rule on it
-converges to better than 1e-4 (a test doubles the points).
+rail with shorter wavelengths. The grid is geometric with ``max(200, 20 / zeta_min)``
+points per decade (zeta_min the smallest damping ratio, at least 0.002), so that every
+resonance peak has 20 or more points across its half-power width; on the coach (ORE
+B176) and on ISO 8608 tracks the trapezoidal rule on it is within 2e-5 of sigma and
+1e-4 of the rates of a grid 20 times finer (a test doubles the points).
 
 Assumptions: linear (bilateral contact -- lift-off would end the Gaussian model, so
 a rate near the level ``Q = 0`` is an upper bound), Gaussian and stationary (a
@@ -157,6 +158,49 @@ class RandomTrackStatistics:
         )
 
 
+def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) -> dict[str, np.ndarray]:
+    """The Gaussian-process figures of wheel loads from their PSD (module docstring).
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Hz.
+    G : ndarray (..., F, n_wheels)
+        One-sided PSD of Q - Q_s, N^2/Hz.
+    Qs, Q0 : ndarray (..., n_wheels)
+        Static loads and the ratio's reference loads, N.
+    limit : float
+        dQ/Q0 level.
+    speed, length_m : float
+        m/s, m.
+
+    Returns
+    -------
+    dict of str to ndarray (..., n_wheels)
+        ``sigma, sigma_rate, bandwidth, nu0, rate`` (Hz), ``probability``,
+        ``expected_max_ratio``, ``q_99_85``.
+    """
+    w = (2 * np.pi * np.asarray(f, dtype=float))[:, None]
+    m0, m2, m4 = (np.trapezoid(G * w**j, f, axis=-2) for j in (0, 2, 4))
+    sigma = np.sqrt(m0)
+    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
+    a = Qs - (1 - limit) * Q0  # how far below its mean the level lies
+    rate = nu0 * np.exp(-(a**2) / (2 * m0))
+    T = length_m / speed
+    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1
+    expected_max = sigma * (lnT + EULER_GAMMA / lnT)
+    return {
+        "sigma": sigma,
+        "sigma_rate": np.sqrt(m2),
+        "bandwidth": np.sqrt(np.maximum(0.0, 1 - m2**2 / (m0 * m4))),
+        "nu0": nu0,
+        "rate": rate,
+        "probability": -np.expm1(-rate * T),
+        "expected_max_ratio": (Q0 - Qs + expected_max) / Q0,
+        "q_99_85": Qs + float(ndtri(QUANTILE)) * sigma,
+    }
+
+
 def check_random(scenario) -> None:
     """Refuse a scenario whose profiles are not both random.
 
@@ -203,7 +247,7 @@ def frequency_grid(system, scenario) -> np.ndarray:
     if system.damped:
         dm = damped_modes(system)
         zeta = float(np.clip(np.min(dm.damping_ratio), 0.002, 1.0))
-    per_decade = int(np.ceil(200 / zeta))
+    per_decade = int(np.ceil(max(200.0, 20.0 / zeta)))
     count = int(np.ceil(np.log10(hi / lo) * per_decade)) + 1
     return np.geomspace(lo, hi, count)
 
@@ -268,31 +312,22 @@ def wheel_load_statistics(
         f = np.geomspace(f[0], f[-1], (len(f) - 1) * refine + 1)
     v = scenario.speed
     G = response_psd(system, v, f, scenario.left.cross_spectrum, out)  # (F, wheels), N^2/Hz
-    w = 2 * np.pi * f[:, None]
-    m0, m2, m4 = (np.trapezoid(G * w**j, f, axis=0) for j in (0, 2, 4))
-    sigma = np.sqrt(m0)
-    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
-    a = Qs - (1 - criterion.limit) * Q0  # how far below its mean the level lies
-    nu = nu0 * np.exp(-(a**2) / (2 * m0))
-    T = length_m / v
-    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1
-    expected_max = sigma * (lnT + EULER_GAMMA / lnT)
-    z = float(ndtri(QUANTILE))
+    g = gaussian_figures(f, G, Qs, Q0, criterion.limit, v, length_m)
     wheels = tuple(
         WheelStatistics(
             name=str(names[j]),
             at=(float(positions[j, 0]), float(positions[j, 1])),
             static_load_n=float(Qs[j]),
             reference_load_n=float(Q0[j]),
-            sigma_n=float(sigma[j]),
-            sigma_rate_n_s=float(np.sqrt(m2[j])),
-            bandwidth=float(np.sqrt(max(0.0, 1 - m2[j] ** 2 / (m0[j] * m4[j])))),
-            upcrossing_rate_hz=float(nu0[j]),
-            exceedance_rate_hz=float(nu[j]),
-            exceedance_rate_per_km=float(nu[j] / v * 1e3),
-            probability_over_length=float(-np.expm1(-nu[j] * T)),
-            expected_max_unloading_ratio=float((Q0[j] - Qs[j] + expected_max[j]) / Q0[j]),
-            q_99_85_n=float(Qs[j] + z * sigma[j]),
+            sigma_n=float(g["sigma"][j]),
+            sigma_rate_n_s=float(g["sigma_rate"][j]),
+            bandwidth=float(g["bandwidth"][j]),
+            upcrossing_rate_hz=float(g["nu0"][j]),
+            exceedance_rate_hz=float(g["rate"][j]),
+            exceedance_rate_per_km=float(g["rate"][j] / v * 1e3),
+            probability_over_length=float(g["probability"][j]),
+            expected_max_unloading_ratio=float(g["expected_max_ratio"][j]),
+            q_99_85_n=float(g["q_99_85"][j]),
         )
         for j in range(len(names))
     )
