@@ -15,7 +15,7 @@ import click
 import numpy as np
 from rich.console import Console
 
-from asymdyn.defaults import CARRIER_ATOL, CARRIER_RTOL, Q0_REFERENCE, UNLOADING_LIMIT
+from asymdyn.defaults import CARRIER_ATOL, CARRIER_RTOL, Q0_REFERENCE, RANDOM_RISK_PER_KM, UNLOADING_LIMIT
 from asymdyn.errors import InputError, NotSolved
 from asymdyn.report import tables
 from asymdyn.vehicle import presets
@@ -833,6 +833,12 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung):
         out.print(tables.ranges_table(job.twist_ranges, job.reference, "under the twist test"))
     else:
         out.print(f"no twist test: {job.twist_note}")
+    if job.random is not None:
+        out.print(tables.random_table(job.random))
+        out.print(job.random.describe())
+        out.print(
+            tables.ranges_table(job.random_ranges, job.reference, f"at {RANDOM_RISK_PER_KM:g} exceedances per km")
+        )
     path = write_report(report_dir, report_context(job, verdict))
     out.print(f"report: {path}")
 

@@ -16,6 +16,10 @@ GRAVITY = float(scipy.constants.g)
 #: EN 14363 limit of the wheel unloading dQ/Q0 (running on twisted track and in service).
 UNLOADING_LIMIT = 0.6
 
+#: The risk the main job's random-track section holds each asymmetry to: 1 exceedance of
+#: the unloading limit in 10,000 km (issue 10's example figure; not a number of a standard).
+RANDOM_RISK_PER_KM = 1e-4
+
 #: Q0 of dQ/Q0 in every command (SPEC A.6): ``"axle"``, the mean static load of the
 #: wheel's wheelset on level track, as EN 14363 evaluates wheel unloading -- the static
 #: left/right imbalance of an off-centre load is part of the unloading; ``"wheel"``

@@ -9,15 +9,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
+from asymdyn.defaults import Q0_REFERENCE, RANDOM_RISK_PER_KM, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.vehicle.assemble import System, assemble
 from asymdyn.vehicle.asymmetry import AsymmetryMap, ParameterSpace, PermissibleRange, asymmetry_map, permissible_range
-from asymdyn.vehicle.criteria import Reference, TwistUnloading, Unloading
+from asymdyn.vehicle.criteria import RandomUnloading, Reference, TwistUnloading, Unloading
 from asymdyn.vehicle.excitation import Scenario
 from asymdyn.vehicle.modal import Modes, modes
 from asymdyn.vehicle.model import GROUND, Vehicle
 from asymdyn.vehicle.outputs import FIGURE_OUTPUTS
+from asymdyn.vehicle.random_track import RandomTrackStatistics, wheel_load_statistics
 from asymdyn.vehicle.response import Response, simulate
 from asymdyn.vehicle.static import StaticState, static_state
 from asymdyn.vehicle.twist import TwistTest, twist_test
@@ -39,6 +40,8 @@ class MainJob:
     twist: TwistTest | None = None
     twist_ranges: tuple[PermissibleRange, ...] = ()
     twist_note: str = ""
+    random: RandomTrackStatistics | None = None  # a random scenario: the wheel loads' statistics
+    random_ranges: tuple[PermissibleRange, ...] = ()  # each asymmetry at RANDOM_RISK_PER_KM
 
 
 def asymmetry_ranges(vehicle: Vehicle, space: ParameterSpace) -> list[tuple[str, float, float]]:
@@ -121,15 +124,42 @@ def main_job(
         second = ("secondary.lr_ratio", (0.25, 4.0))
     lo2, hi2 = sorted(second[1])
     amap = asymmetry_map(space, cog_y.param, cog_y.range, second[0], (lo2, hi2), 15, criterion, progress=progress)
+    random: RandomTrackStatistics | None = None
+    random_ranges: tuple[PermissibleRange, ...] = ()
+    if scenario.left.random and scenario.right is not None and scenario.right.random:
+        # over the scenario's own length; the permissible range of each asymmetry at a risk
+        length = scenario.speed * (response.dataset.time.values[-1] if scenario.duration else 0.0) or 10e3
+        random = wheel_load_statistics(vehicle, scenario, length, limit, reference, unsprung)
+        risk = RandomUnloading(limit=RANDOM_RISK_PER_KM, level=limit, reference=reference)
+        random_ranges = tuple(permissible_range(space, r.param, *r.range, risk, progress=progress) for r in ranges)
     # the standard's static test beside the dynamic one, and the CoG offsets it permits
+    twist: TwistTest | None = None
+    twist_ranges: tuple[PermissibleRange, ...] = ()
+    twist_note = ""
     try:
         twist = twist_test(vehicle, reference, limit)
     except InputError as exc:  # no wheelsets to twist (a road vehicle on one axle, say)
-        return MainJob(vehicle, scenario, system, m, st, response, ranges, amap, reference, twist_note=exc.message)
-    twisted = TwistUnloading(limit=limit, reference=reference)
-    cog = [r for r in ranges if r.param.endswith((".cog.x", ".cog.y"))]
-    twist_ranges = tuple(permissible_range(space, r.param, *r.range, twisted, progress=progress) for r in cog)
-    return MainJob(vehicle, scenario, system, m, st, response, ranges, amap, reference, twist, twist_ranges)
+        twist_note = exc.message
+    if twist is not None:
+        twisted = TwistUnloading(limit=limit, reference=reference)
+        cog = [r for r in ranges if r.param.endswith((".cog.x", ".cog.y"))]
+        twist_ranges = tuple(permissible_range(space, r.param, *r.range, twisted, progress=progress) for r in cog)
+    return MainJob(
+        vehicle,
+        scenario,
+        system,
+        m,
+        st,
+        response,
+        ranges,
+        amap,
+        reference,
+        twist,
+        twist_ranges,
+        twist_note,
+        random,
+        random_ranges,
+    )
 
 
 def report_context(job: MainJob, verdict: str) -> dict:
@@ -191,4 +221,11 @@ def report_context(job: MainJob, verdict: str) -> dict:
             for r in job.twist_ranges
         ],
         "version": __version__,
+        "random": job.random,
+        "random_ranges": [
+            {"param": r.param, "value": r.value, "text": r.summary(), "critical": r.critical_wheels()}
+            for r in job.random_ranges
+        ],
+        "random_risk": RANDOM_RISK_PER_KM,
+        "fig_random": png_base64(ranges_figure, list(job.random_ranges)) if job.random_ranges else "",
     }

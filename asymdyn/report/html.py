@@ -55,6 +55,24 @@ max dQ/Q0 &le; {{ limit }} and no loss of contact, with Q0 = {{ reference_text }
 <h3>Two asymmetries together</h3>
 <img alt="asymmetry map" src="data:image/png;base64,{{ fig_map }}">
 
+{% if random %}<h2 id="random">Random track: the risk of reaching the unloading limit</h2>
+<p class="note">The wheel loads as Gaussian processes from the response spectrum over {{ '%.3g'|format(random.length_m/1e3) }} km
+at {{ '%.0f'|format(random.speed_m_s*3.6) }} km/h (band {{ '%.3g'|format(random.band_hz[0]) }} .. {{ '%.3g'|format(random.band_hz[1]) }} Hz):
+Rice's rate of reaching dQ/Q0 = {{ random.limit }}, the probability over the length, Davenport's expected largest dQ/Q0.
+Linear, Gaussian, stationary.</p>
+<p class="verdict">{{ random.describe() }}</p>
+<table><tr><th class="l">wheel</th><th>Q static (kN)</th><th>sigma (kN)</th><th>exceedances per km</th>
+<th>P over the length</th><th>expected largest dQ/Q0</th><th>Q 99.85 % (kN)</th></tr>
+{% for w in random.wheels %}<tr><td class="l">{{ w.name }}</td><td>{{ '%.2f'|format(w.static_load_n/1e3) }}</td>
+<td>{{ '%.3f'|format(w.sigma_n/1e3) }}</td><td>{{ '%.3g'|format(w.exceedance_rate_per_km) }}</td>
+<td>{{ '%.3g'|format(w.probability_over_length) }}</td><td>{{ '%.3f'|format(w.expected_max_unloading_ratio) }}</td>
+<td>{{ '%.2f'|format(w.q_99_85_n/1e3) }}</td></tr>{% endfor %}</table>
+<p class="note">Each asymmetry at a risk of {{ random_risk }} exceedances per km:</p>
+<table><tr><th class="l">asymmetry</th><th>current</th><th>permissible</th><th class="l">critical wheel at the ends</th></tr>
+{% for r in random_ranges %}<tr><td class="l">{{ r.param }}</td><td>{{ '%.4g'|format(r.value) }}</td><td>{{ r.text }}</td>
+<td class="l">{{ r.critical }}</td></tr>{% endfor %}</table>
+<img alt="exceedance rate against each asymmetry" src="data:image/png;base64,{{ fig_random }}">{% endif %}
+
 <h2>Twist test (EN 14363, standing on a twisted track)</h2>
 <p id="twist" class="verdict {{ 'safe' if twist and twist.safe else 'unsafe' }}">{{ twist_verdict }}</p>
 {% if twist %}<table><tr><th class="l">wheel</th><th>Q0 (kN)</th><th>Q twisted (kN)</th><th>dQ/Q0</th></tr>
@@ -160,7 +178,9 @@ def ranges_figure(results, path) -> Path:
         lo, hi = r.permissible
         ax.axvspan(lo if lo is not None else r.range[0], hi if hi is not None else r.range[1], color="green", alpha=0.12)
         ax.set_title(r.param, fontsize=9)
-        ax.set_ylabel("max dQ/Q0", fontsize=8)
+        ax.set_ylabel(f"max {r.label}", fontsize=8)
+        if r.label != "dQ/Q0":  # a rate spanning decades (random track)
+            ax.set_yscale("log")
         ax.tick_params(labelsize=7)
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
