@@ -749,7 +749,22 @@ def _risk_per_km(risk: str | None, length: str) -> float:
 )
 @_reference_option
 @_unsprung_option
-def random_cmd(vehicle, scenario, length, as_json, plot, limit, reference, no_unsprung):
+@click.option(
+    "--monte-carlo",
+    "seeds",
+    type=int,
+    default=0,
+    callback=_at_least(0),
+    help="also run N random-profile seeds in time as the independent check",
+)
+@click.option("--seconds", type=float, default=60.0, show_default=True, help="simulated time per seed, s")
+@click.option(
+    "--workers", type=int, default=None, callback=_at_least(1), help="the seeds on a local Dask cluster of N processes"
+)
+@click.option("--scheduler", default=None, help="the seeds on an existing Dask cluster (scheduler address)")
+def random_cmd(
+    vehicle, scenario, length, as_json, plot, limit, reference, no_unsprung, seeds, seconds, workers, scheduler
+):
     """Wheel loads on random track from the response spectrum: sigma, crossing rates,
     Rice's rate of reaching the unloading level, the risk over a length, the expected
     largest dQ/Q0 (Davenport) and the 99.85th percentile of Q.
@@ -765,12 +780,26 @@ def random_cmd(vehicle, scenario, length, as_json, plot, limit, reference, no_un
         raise InputError("--length", f"expected a length such as '10 km', got {length!r} ({exc})") from None
     if not (np.isfinite(length_m) and length_m > 0):
         raise InputError("--length", f"must be a length > 0, got {length!r}")
-    stats = wheel_load_statistics(_vehicle(vehicle), _scenario(scenario), length_m, limit, reference, not no_unsprung)
+    if not (np.isfinite(seconds) and seconds > 5.0):
+        raise InputError("--seconds", f"must be > 5 s (the first 5 s of each run settle), got {seconds!r}")
+    if workers is not None and scheduler:
+        raise InputError("--workers", "give --workers (a local cluster) or --scheduler (an existing one), not both")
+    v, sc = _vehicle(vehicle), _scenario(scenario)
+    stats = wheel_load_statistics(v, sc, length_m, limit, reference, not no_unsprung)
+    mc = None
+    if seeds:
+        from asymdyn.vehicle.random_track import monte_carlo
+
+        with err.status(f"Monte Carlo: {seeds} seeds x {seconds:g} s ..."):
+            mc = monte_carlo(v, sc, range(seeds), seconds, 5.0, limit, reference, not no_unsprung, workers, scheduler)
     from asymdyn.report.random_plot import plot_random
 
     _draw(plot, lambda path: plot_random(stats, path))
     if as_json:
-        _emit_json(stats.to_dict())
+        doc = stats.to_dict()
+        if mc is not None:
+            doc["monte_carlo"] = mc.to_dict(seeds)
+        _emit_json(doc)
         return
     out.print(tables.random_table(stats))
     out.print(stats.describe())
@@ -778,6 +807,14 @@ def random_cmd(vehicle, scenario, length, as_json, plot, limit, reference, no_un
         f"band {stats.band_hz[0]:.3g} .. {stats.band_hz[1]:.3g} Hz (the profile's wavelengths at this speed), "
         f"{stats.frequencies} frequencies"
     )
+    if mc is not None:
+        out.print(f"Monte Carlo over {seeds} seeds, {mc.seconds:g} s (spectral in brackets):")
+        for j, w in enumerate(stats.wheels):
+            out.print(
+                f"  {w.name}: sigma {mc.sigma_n[j] / 1e3:.3f} ({w.sigma_n / 1e3:.3f}) kN, up-crossings "
+                f"{mc.upcrossing_rate_hz[j]:.2f} ({w.upcrossing_rate_hz:.2f}) Hz, Q 99.85 % "
+                f"{mc.q_99_85_n[j] / 1e3:.2f} ({w.q_99_85_n / 1e3:.2f}) kN, {int(mc.exceedances[j])} exceedances"
+            )
 
 
 @cli.command("run")

@@ -202,7 +202,7 @@ def _compute(space, paths, values, starts, chunk, workers, scheduler, criterion)
         for k in starts:
             yield k, evaluate(space, paths, values[k : k + chunk], criterion=criterion).columns()
         return
-    client, cluster = _client(workers, scheduler)
+    client, cluster = dask_client(workers, scheduler)
     try:
         from distributed import as_completed
 
@@ -229,7 +229,27 @@ def _compute(space, paths, values, starts, chunk, workers, scheduler, criterion)
             cluster.close()
 
 
-def _client(workers, scheduler):
+def dask_client(workers: int | None, scheduler: str | None):
+    """A Dask client on an existing scheduler, or on a local cluster of `workers` processes.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Local worker processes (one thread each).
+    scheduler : str, optional
+        Address of a running scheduler (probed first, with a hard 5 s limit).
+
+    Returns
+    -------
+    client : distributed.Client
+    cluster : distributed.LocalCluster or None
+        To close after the client (None on an existing scheduler).
+
+    Raises
+    ------
+    InputError
+        ``--scheduler`` unreachable or not Dask, ``--workers`` < 1.
+    """
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -248,7 +268,7 @@ def _client(workers, scheduler):
             raise InputError(
                 "--scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc.__class__.__name__})"
             ) from None
-    if workers < 1:
+    if workers is None or workers < 1:
         raise InputError("--workers", f"must be >= 1, got {workers}")
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
     return Client(cluster), cluster

@@ -365,6 +365,32 @@ class MonteCarloEstimate:
     exceedances: np.ndarray
     seconds: float
 
+    def to_dict(self, seeds: int) -> dict:
+        """The ``"monte_carlo"`` entry of ``random --json``.
+
+        Parameters
+        ----------
+        seeds : int
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "seeds": int(seeds),
+            "seconds": self.seconds,
+            "wheels": [
+                {
+                    "name": n,
+                    "sigma_n": float(self.sigma_n[j]),
+                    "upcrossing_rate_hz": float(self.upcrossing_rate_hz[j]),
+                    "q_99_85_n": float(self.q_99_85_n[j]),
+                    "exceedances": int(self.exceedances[j]),
+                }
+                for j, n in enumerate(self.names)
+            ],
+        }
+
 
 def monte_carlo(
     vehicle,
@@ -375,13 +401,16 @@ def monte_carlo(
     limit: float | None = None,
     reference: str | None = None,
     unsprung: bool = True,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> MonteCarloEstimate:
     """Wheel-load statistics from time simulations over random-profile seeds, the
     independent route to :func:`wheel_load_statistics`.
 
-    Each seed draws both rails anew (the same spectra); the first `settle` seconds of
-    each run (the start from rest) are left out; sigma and the mean up-crossings are
-    taken about each wheel's static load.
+    Each seed draws both rails anew (the same spectra, on at least 32 points per shortest
+    wavelength); the first `settle` seconds of each run (the start from rest) are left out; sigma and the mean up-crossings are
+    taken about each wheel's static load. The seeds run one after another, or on Dask
+    (`workers` local processes, or a `scheduler`'s cluster), one seed a task.
 
     Parameters
     ----------
@@ -395,43 +424,77 @@ def monte_carlo(
         s left out at the start of each run.
     limit, reference, unsprung
         As :func:`wheel_load_statistics`.
+    workers : int, optional
+    scheduler : str, optional
 
     Returns
     -------
     MonteCarloEstimate
     """
-    from asymdyn.vehicle.response import simulate
-
     check_random(scenario)
     crit = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
-    X, ups, seconds, kept, exceed = [], 0, 0.0, [], 0
-    names: tuple[str, ...] = ()
-    for seed in seeds:
-        sc = scenario.model_copy(
-            update={
-                "duration": duration,
-                "left": scenario.left.model_copy(update={"seed": int(seed)}),
-                "right": scenario.right.model_copy(update={"seed": int(seed)}),
-            }
-        )
-        r = simulate(vehicle, sc, outputs=["wheel_load"], limit=crit.limit, reference=crit.reference, unsprung=unsprung)
-        ds = r.dataset
-        names = tuple(str(w) for w in ds.wheel.values)
-        k0 = int(round(settle / sc.dt))
-        Q = ds.wheel_load.values[k0:]
-        x = Q - ds.static_wheel_load.values
-        ups = ups + ((x[:-1] < 0) & (x[1:] >= 0)).sum(axis=0)
-        level = np.array([(1 - crit.limit) * w.reference_load_n for w in r.assessment.wheels])
-        exceed = exceed + ((Q[:-1] >= level) & (Q[1:] < level)).sum(axis=0)
-        seconds += (len(Q) - 1) * sc.dt
-        X.append(x)
-        kept.append(Q)
-    x = np.concatenate(X)
+    args = (vehicle, scenario, duration, settle, crit.limit, crit.reference, unsprung)
+    if workers or scheduler:
+        from asymdyn.sweep import dask_client
+
+        client, cluster = dask_client(workers, scheduler)
+        try:
+            runs = client.gather(client.map(seed_figures, list(seeds), *[[a] * len(list(seeds)) for a in args]))
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    else:
+        runs = [seed_figures(seed, *args) for seed in seeds]
+    seconds = sum(r["seconds"] for r in runs)
+    n = sum(r["samples"] for r in runs)
     return MonteCarloEstimate(
-        names,
-        np.sqrt(np.mean(x**2, axis=0)),
-        np.asarray(ups) / seconds,
-        np.quantile(np.concatenate(kept), QUANTILE, axis=0),
-        np.asarray(exceed),
-        seconds,
+        runs[0]["names"],
+        np.sqrt(sum(r["sum_sq"] for r in runs) / n),
+        sum(r["ups"] for r in runs) / seconds,
+        np.quantile(np.concatenate([r["loads"] for r in runs]), QUANTILE, axis=0),
+        np.asarray(sum(r["exceedances"] for r in runs)),
+        float(seconds),
     )
+
+
+def seed_figures(seed, vehicle, scenario, duration, settle, limit, reference, unsprung) -> dict:
+    """One seed's run for :func:`monte_carlo` (top level: a Dask task).
+
+    Parameters
+    ----------
+    seed : int
+    vehicle, scenario, duration, settle, limit, reference, unsprung
+        As :func:`monte_carlo`.
+
+    Returns
+    -------
+    dict
+        ``names, sum_sq, samples, ups, exceedances, seconds, loads``.
+    """
+    from asymdyn.vehicle.response import simulate
+
+    # at least 32 points per shortest wavelength: on fewer, the profile's linear
+    # interpolation between them takes a bias of its own off sigma (1.7 % at 8)
+    fine = {"seed": int(seed), "points_per_wavelength": max(32, scenario.left.points_per_wavelength)}
+    sc = scenario.model_copy(
+        update={
+            "duration": duration,
+            "left": scenario.left.model_copy(update=fine),
+            "right": scenario.right.model_copy(update=fine),
+        }
+    )
+    r = simulate(vehicle, sc, outputs=["wheel_load"], limit=limit, reference=reference, unsprung=unsprung)
+    ds = r.dataset
+    Q = ds.wheel_load.values[int(round(settle / sc.dt)) :]
+    x = Q - ds.static_wheel_load.values
+    level = np.array([(1 - limit) * w.reference_load_n for w in r.assessment.wheels])
+    return {
+        "names": tuple(str(w) for w in ds.wheel.values),
+        "sum_sq": (x**2).sum(axis=0),
+        "samples": len(x),
+        "ups": ((x[:-1] < 0) & (x[1:] >= 0)).sum(axis=0),
+        "exceedances": ((Q[:-1] >= level) & (Q[1:] < level)).sum(axis=0),
+        "seconds": (len(Q) - 1) * sc.dt,
+        "loads": Q,
+    }

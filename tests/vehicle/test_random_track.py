@@ -54,6 +54,9 @@ def test_a_deterministic_scenario_is_refused_by_name():
         wheel_load_statistics(preset("paper-9dof"), sc)
     with pytest.raises(InputError, match="--length"):
         wheel_load_statistics(preset("paper-9dof"), scenario_from_dict(ORE), length_m=0.0)
+    empty = {**ORE, "left": {"shape": "ore-b176", "wavelength_min": 50.0, "wavelength_max": 10.0}}
+    with pytest.raises(InputError, match="left.wavelength_min: must be shorter than wavelength_max"):
+        wheel_load_statistics(preset("paper-9dof"), scenario_from_dict(empty))
 
 
 def test_the_random_command_and_its_bad_input(tmp_path, capsys):
@@ -126,3 +129,32 @@ def test_bad_risks_are_one_line(capsys, extra, field):
         main([*args, "--param", "bodies.body.cog.y", "--range", "-0.3", "0.3", *extra])
     err = capsys.readouterr().err
     assert exc.value.code == 2 and err.startswith(f"asymdyn: error: {field}") and err.count("\n") == 1
+
+
+def test_monte_carlo_on_dask_equals_the_serial_run(capsys):
+    """The seeds as Dask tasks on 2 local workers: the same figures, bit for bit; and the
+    command line's --monte-carlo document."""
+    import json
+
+    from asymdyn.cli import main
+
+    v, sc = preset("paper-9dof"), scenario_from_dict(ORE)
+    serial = monte_carlo(v, sc, seeds=[3, 4], duration=8.0)
+    dask = monte_carlo(v, sc, seeds=[3, 4], duration=8.0, workers=2)
+    np.testing.assert_array_equal(serial.sigma_n, dask.sigma_n)
+    np.testing.assert_array_equal(serial.q_99_85_n, dask.q_99_85_n)
+    with pytest.raises(SystemExit) as exc:
+        main(
+            [
+                "random",
+                "paper-9dof",
+                "examples/vehicles/random-track.toml",
+                "--monte-carlo",
+                "1",
+                "--seconds",
+                "8",
+                "--json",
+            ]
+        )
+    doc = json.loads(capsys.readouterr().out)
+    assert exc.value.code == 0 and doc["monte_carlo"]["seeds"] == 1 and len(doc["monte_carlo"]["wheels"]) == 8
