@@ -176,6 +176,31 @@ def wheel_load_extremes(
     return WheelLoadExtremes(top.wheels, top.positions, Q0, qmin, qmax, amin, amax)
 
 
+#: Frequencies per pass of :func:`wheel_load_spectra` (its temporaries, ~1 MB a pass of
+#: 32 variants, stay in cache: about 1.5 times faster than all 417 at once).
+SPECTRUM_BLOCK = 128
+
+
+def _block_psd(w, Om, S, supports_x, side, lam, CV, WB, D) -> np.ndarray:
+    """The PSD of the dynamic wheel loads over one block of frequencies, (B, F, nw)."""
+    B, m = lam.shape
+    F = len(w)
+    P = np.exp(1j * Om[:, None] * supports_x[None, :])[:, :, None] * side[None]  # (F, ns, 2)
+    P2 = np.ascontiguousarray(P.transpose(1, 0, 2).reshape(len(supports_x), 2 * F))  # columns (f, side)
+    w2 = np.repeat(w, 2)  # the frequency of each column
+    # every product is one BLAS call over the block: (B, rows, ns) @ (ns, 2F)
+    R = (WB @ P2).reshape(B, m, F, 2)  # modal inputs
+    R *= (1.0 / (1j * w[None, None, :] - lam[:, :, None]))[..., None]
+    # the direct terms D_h + i omega D_h' - omega^2 D_u as one product: the frequency factors
+    # go with the (shared) profile columns, not with every variant
+    Pd = np.concatenate([P2, (1j * w2) * P2, -(w2**2) * P2])  # (3 ns, 2F)
+    Hs = (CV @ R.reshape(B, m, 2 * F) + D @ Pd).reshape(B, -1, F, 2)  # (B, nw, F, 2)
+    H0, H1 = Hs[..., 0], Hs[..., 1]
+    G = S[:, 0, 0] * (H0.real**2 + H0.imag**2) + S[:, 1, 1] * (H1.real**2 + H1.imag**2)
+    G += 2 * S[:, 0, 1] * (H0 * H1.conj()).real
+    return np.swapaxes(G, 1, 2)
+
+
 def _modal_state_space(top: Topology, values: np.ndarray, gravity: float) -> SimpleNamespace:
     """The variants' state space in (q, p = M q' - B_c h) -- exact for h linear between
     samples -- diagonalised, with the dynamic wheel load as its output:
@@ -309,7 +334,7 @@ def wheel_load_spectra(
     values = np.atleast_2d(values)
     B = values.shape[0]
     ss = _modal_state_space(top, values, gravity)
-    n, Q0, lam, V, W, Bm, Cx, Dh, Dhd = ss.n, ss.Q0, ss.lam, ss.V, ss.W, ss.Bm, ss.Cx, ss.Dh, ss.Dhd
+    Q0, lam, V, W, Bm, Cx, Dh, Dhd = ss.Q0, ss.lam, ss.V, ss.W, ss.Bm, ss.Cx, ss.Dh, ss.Dhd
     masses = np.where(top.unsprung_cols >= 0, values[:, np.maximum(top.unsprung_cols, 0)], 0.0)
     Du = masses[:, :, None] * top.Su[None] if unsprung else np.zeros_like(Dh)
     CV, WB = Cx @ V, W @ Bm  # (B, nw, 2n), (B, 2n, ns)
@@ -319,21 +344,10 @@ def wheel_load_spectra(
     side = np.column_stack(
         [np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5)), np.where(Y < 0, 1.0, np.where(Y > 0, 0.0, 0.5))]
     )
-    P = np.exp(1j * Om[:, None] * supports_x[None, :])[:, :, None] * side[None]  # (F, ns, 2)
-    F = len(w)
-    P2 = np.ascontiguousarray(P.transpose(1, 0, 2).reshape(len(supports_x), 2 * F))  # columns (f, side)
-    w2 = np.repeat(w, 2)  # the frequency of each column
-    # every product is one BLAS call over all frequencies: (B, rows, ns) @ (ns, 2F)
-    R = (WB @ P2).reshape(B, 2 * n, F, 2)  # modal inputs
-    R *= (1.0 / (1j * w[None, None, :] - lam[:, :, None]))[..., None]
-    # the direct terms D_h + i omega D_h' - omega^2 D_u as one product: the frequency factors
-    # go with the (shared) profile columns, not with every variant
-    Pd = np.concatenate([P2, (1j * w2) * P2, -(w2**2) * P2])  # (3 ns, 2F)
-    Hs = CV @ R.reshape(B, 2 * n, 2 * F) + np.concatenate([Dh, Dhd, Du], axis=2) @ Pd  # (B, nw, 2F)
-    Hs = Hs.reshape(B, -1, F, 2)
     S = cross_spectrum(f / speed) / speed  # (F, 2, 2), per Hz; real and symmetric
-    H0, H1 = Hs[..., 0], Hs[..., 1]
-    G = S[:, 0, 0] * (H0.real**2 + H0.imag**2) + S[:, 1, 1] * (H1.real**2 + H1.imag**2)
-    G += 2 * S[:, 0, 1] * (H0 * H1.conj()).real
-    G = np.swapaxes(G, 1, 2)  # (B, F, nw)
+    D = np.concatenate([Dh, Dhd, Du], axis=2)  # (B, nw, 3 ns)
+    G = np.empty((B, len(w), Cx.shape[1]))
+    for f0 in range(0, len(w), SPECTRUM_BLOCK):  # blocks of frequencies: the temporaries stay in cache
+        sl = slice(f0, f0 + SPECTRUM_BLOCK)
+        G[:, sl] = _block_psd(w[sl], Om[sl], S[sl], supports_x, side, lam, CV, WB, D)
     return Q0, G
