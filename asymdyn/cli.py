@@ -738,6 +738,30 @@ def _risk_per_km(risk: str | None, length: str) -> float:
     return float(-np.log1p(-value) / km)
 
 
+@cli.command("export")
+@click.argument("vehicle")
+@click.option(
+    "--statespace", "path", required=True, callback=_output("file", (".npz",)), help="write A, B, C, D and the names"
+)
+@click.option(
+    "--output",
+    "outputs",
+    multiple=True,
+    default=("wheel_load",),
+    show_default=True,
+    help="outputs of the model (repeat): q, qd, qdd, spring_deflection, spring_force, wheel_load, h, hd, hdd",
+)
+@_unsprung_option
+def export_cmd(vehicle, path, outputs, no_unsprung):
+    """The vehicle as a state-space model: x = (q, q'), inputs (h, h', h'') of every support,
+    outputs from the static equilibrium (python-control, MATLAB, Modelica read the .npz)."""
+    from asymdyn.export import to_statespace
+
+    model = to_statespace(_vehicle(vehicle), outputs=tuple(outputs), unsprung=not no_unsprung)
+    model.save(path)
+    err.print(f"wrote {path}: {len(model.states)} states, {len(model.inputs)} inputs, {len(model.outputs)} outputs")
+
+
 @cli.command("random")
 @click.argument("vehicle")
 @click.argument("scenario")
