@@ -55,8 +55,17 @@ def _scenario(spec: str):
 def _draw(path, draw) -> None:
     """Draw to `path` when one was asked for (`draw` takes the path) and say so on stderr."""
     if path:
+        _file_backend()
         draw(path)
         err.print(f"wrote {path}")
+
+
+def _file_backend() -> None:
+    """The command line draws to files only: matplotlib's file backend. The library leaves
+    the backend to its user, so that a notebook keeps its inline figures."""
+    import matplotlib
+
+    matplotlib.use("Agg")
 
 
 def _flag(param) -> str:
@@ -900,6 +909,7 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung):
         out.print(
             tables.ranges_table(job.random_ranges, job.reference, f"at {RANDOM_RISK_PER_KM:g} exceedances per km")
         )
+    _file_backend()
     path = write_report(report_dir, report_context(job, verdict))
     out.print(f"report: {path}")
 

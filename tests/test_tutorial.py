@@ -18,6 +18,6 @@ def test_the_tutorial_notebook_executes(tmp_path):
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     images = [o for o in outputs if "image/png" in o.get("data", {})]
-    assert len(images) >= 3  # the modes, the wheel loads, the permissible range
+    assert len(images) >= 4  # the modes, the wheel loads (asymdyn's figure and matplotlib inline), the range
     text = "".join(o.get("text", "") for o in outputs)
     assert "dQ/Q0" in text and "permissible" in text and "exceedances of dQ/Q0 = 0.6 per km" in text

@@ -161,9 +161,6 @@ def ranges_figure(results, path) -> Path:
     Path
         The file written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     n = len(results)
