@@ -829,10 +829,7 @@ def random_cmd(
 
     _draw(plot, lambda path: plot_random(stats, path))
     if as_json:
-        doc = stats.to_dict()
-        if mc is not None:
-            doc["monte_carlo"] = mc.to_dict(seeds)
-        _emit_json(doc)
+        _emit_json(stats.to_dict(mc, seeds))
         return
     out.print(tables.random_table(stats))
     out.print(stats.describe())

@@ -124,14 +124,21 @@ class RandomTrackStatistics:
         total = sum(w.exceedance_rate_hz for w in self.wheels)
         return float(-np.expm1(-total * self.length_m / self.speed_m_s))
 
-    def to_dict(self) -> dict:
+    def to_dict(self, monte_carlo: MonteCarloEstimate | None = None, seeds: int = 0) -> dict:
         """The ``random --json`` document.
+
+        Parameters
+        ----------
+        monte_carlo : MonteCarloEstimate, optional
+            Added as ``"monte_carlo"`` (``random --monte-carlo``).
+        seeds : int
+            How many seeds it ran.
 
         Returns
         -------
         dict
         """
-        return {
+        doc = {
             "length_m": self.length_m,
             "speed_m_s": self.speed_m_s,
             "wheels": [w.to_dict() for w in self.wheels],
@@ -142,6 +149,9 @@ class RandomTrackStatistics:
             "band_hz": list(self.band_hz),
             "frequencies": self.frequencies,
         }
+        if monte_carlo is not None:
+            doc["monte_carlo"] = monte_carlo.to_dict(seeds)
+        return doc
 
     def describe(self) -> str:
         """One line: the worst wheel and the risk over the length.
@@ -432,6 +442,7 @@ def monte_carlo(
     MonteCarloEstimate
     """
     check_random(scenario)
+    seeds = [int(s) for s in seeds]  # a generator would be spent by the first use
     crit = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
     args = (vehicle, scenario, duration, settle, crit.limit, crit.reference, unsprung)
     if workers or scheduler:
@@ -439,7 +450,7 @@ def monte_carlo(
 
         client, cluster = dask_client(workers, scheduler)
         try:
-            runs = client.gather(client.map(seed_figures, list(seeds), *[[a] * len(list(seeds)) for a in args]))
+            runs = client.gather(client.map(seed_figures, seeds, *[[a] * len(seeds) for a in args]))
         finally:
             client.close()
             if cluster is not None:
