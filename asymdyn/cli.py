@@ -749,26 +749,37 @@ def _risk_per_km(risk: str | None, length: str) -> float:
 
 @cli.command("export")
 @click.argument("vehicle")
+@click.option("--statespace", "path", callback=_output("file", (".npz",)), help="write A, B, C, D and the names")
 @click.option(
-    "--statespace", "path", required=True, callback=_output("file", (".npz",)), help="write A, B, C, D and the names"
+    "--fmu",
+    "fmu_path",
+    callback=_output("file", (".fmu",)),
+    help="write an FMI 2 co-simulation FMU (needs the extra asymdyn[fmi])",
 )
 @click.option(
     "--output",
     "outputs",
     multiple=True,
-    default=("wheel_load",),
-    show_default=True,
-    help="outputs of the model (repeat): q, qd, qdd, spring_deflection, spring_force, wheel_load, h, hd, hdd",
+    help="outputs of the model (repeat): q, qd, qdd, spring_deflection, spring_force, wheel_load, h, hd, hdd"
+    " [default: wheel_load; with --fmu, wheel_load and qdd]",
 )
 @_unsprung_option
-def export_cmd(vehicle, path, outputs, no_unsprung):
+def export_cmd(vehicle, path, fmu_path, outputs, no_unsprung):
     """The vehicle as a state-space model: x = (q, q'), inputs (h, h', h'') of every support,
-    outputs from the static equilibrium (python-control, MATLAB, Modelica read the .npz)."""
-    from asymdyn.export import to_statespace
+    outputs from the static equilibrium (python-control, MATLAB, Modelica read the .npz);
+    or as an FMU for co-simulation (inputs h_<support>, hd_, hdd_; total wheel loads)."""
+    from asymdyn.export import FMU_OUTPUTS, to_fmu, to_statespace
 
-    model = to_statespace(_vehicle(vehicle), outputs=tuple(outputs), unsprung=not no_unsprung)
-    model.save(path)
-    err.print(f"wrote {path}: {len(model.states)} states, {len(model.inputs)} inputs, {len(model.outputs)} outputs")
+    if path is None and fmu_path is None:
+        raise InputError("--statespace", "give --statespace FILE.npz, --fmu FILE.fmu, or both")
+    v = _vehicle(vehicle)
+    if path is not None:
+        model = to_statespace(v, outputs=tuple(outputs) or ("wheel_load",), unsprung=not no_unsprung)
+        model.save(path)
+        err.print(f"wrote {path}: {len(model.states)} states, {len(model.inputs)} inputs, {len(model.outputs)} outputs")
+    if fmu_path is not None:
+        to_fmu(v, fmu_path, outputs=tuple(outputs) or FMU_OUTPUTS, unsprung=not no_unsprung)
+        err.print(f"wrote {fmu_path}: FMI 2 co-simulation (runs with Python 3, NumPy and SciPy)")
 
 
 @cli.command("random")

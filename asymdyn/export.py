@@ -13,8 +13,10 @@ B_c h'`` gives A and B; every output is ``G (q, q', q'', h, h', h'')`` with
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -35,6 +37,9 @@ class StateSpaceModel:
     states, inputs, outputs : tuple of str
         ``<coordinate>`` and ``<coordinate>.rate``; ``<support>.h``, ``.hd``, ``.hdd``;
         ``<output>[<label>]`` (``wheel_load[1L]``).
+    y0 : ndarray or None
+        The outputs at the static equilibrium (``Q0`` for a wheel load, the preload for
+        a spring force, 0 for the rest): ``y + y0`` is the total.
     """
 
     A: np.ndarray
@@ -44,6 +49,7 @@ class StateSpaceModel:
     states: tuple[str, ...]
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
+    y0: np.ndarray | None = None
 
     def to_scipy(self):
         """The model as ``scipy.signal.StateSpace`` (no names).
@@ -74,6 +80,33 @@ class StateSpaceModel:
         names = {k: [x.replace(".", "_") for x in getattr(self, k)] for k in ("states", "inputs", "outputs")}
         return control.ss(self.A, self.B, self.C, self.D, **names)
 
+    def offsets(self) -> np.ndarray:
+        """:attr:`y0`, zeros where not given."""
+        return np.zeros(len(self.outputs)) if self.y0 is None else np.asarray(self.y0, dtype=float)
+
+    def fmi_inputs(self) -> list[str]:
+        """The inputs' names as FMI 2 structured names: ``1L.hd`` is ``hd_1L``.
+
+        Examples
+        --------
+        >>> import asymdyn
+        >>> to_statespace(asymdyn.preset("paper-9dof")).fmi_inputs()[8]
+        'hd_1L'
+        """
+        return [fmi_name(f"{k}_{s}") for s, k in (n.rsplit(".", 1) for n in self.inputs)]
+
+    def fmi_outputs(self) -> list[str]:
+        """The outputs' names as FMI 2 structured names: ``wheel_load[1L]`` is
+        ``wheel_load_1L``, ``qdd[body.w]`` is ``qdd_body_w``.
+
+        Examples
+        --------
+        >>> import asymdyn
+        >>> to_statespace(asymdyn.preset("paper-9dof"), outputs=("qdd",)).fmi_outputs()[2]
+        'qdd_body_w'
+        """
+        return [fmi_name(n.replace("[", "_").rstrip("]")) for n in self.outputs]
+
     def save(self, path: str | os.PathLike) -> None:
         """Write A, B, C, D and the names to a NumPy ``.npz`` file, atomically.
 
@@ -93,6 +126,9 @@ class StateSpaceModel:
                     states=np.array(self.states),
                     inputs=np.array(self.inputs),
                     outputs=np.array(self.outputs),
+                    y0=self.offsets(),
+                    fmi_inputs=np.array(self.fmi_inputs()),
+                    fmi_outputs=np.array(self.fmi_outputs()),
                 )
 
         write_atomic(path, write)
@@ -160,4 +196,76 @@ def to_statespace(
     out_names = tuple(f"{o}[{lab}]" for o in outputs for lab in labels[DIMS[o]])
     states = tuple(system.coordinates) + tuple(f"{c}.rate" for c in system.coordinates)
     inputs = tuple(f"{s}.{k}" for k in ("h", "hd", "hdd") for s in labels["support"])
-    return StateSpaceModel(A, B, G[:, : 2 * n], G[:, 2 * n :], states, inputs, out_names)
+    y0 = np.concatenate([maps[o].const for o in outputs])
+    return StateSpaceModel(A, B, G[:, : 2 * n], G[:, 2 * n :], states, inputs, out_names, y0)
+
+
+def fmi_name(name: str) -> str:
+    """A name FMI 2's structured naming accepts: letters, digits and ``_``, not
+    starting with a digit.
+
+    Examples
+    --------
+    >>> fmi_name("point_acceleration_body@1.5,-0.8")
+    'point_acceleration_body_1_5__0_8'
+    """
+    out = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    return out if not out[:1].isdigit() else "_" + out
+
+
+FMU_OUTPUTS = ("wheel_load", "qdd")
+"""What an exported FMU gives by default: the wheel loads and the coordinates' accelerations."""
+
+
+def to_fmu(
+    vehicle: Vehicle,
+    path: str | os.PathLike,
+    outputs: Sequence[str] = FMU_OUTPUTS,
+    points: Sequence = (),
+    unsprung: bool = True,
+) -> Path:
+    """Write the vehicle as an FMI 2 co-simulation FMU (built with ``pythonfmu``, the
+    optional extra ``asymdyn[fmi]``).
+
+    Inputs ``h_<support>``, ``hd_<support>``, ``hdd_<support>`` (m, m/s, m/s^2; a
+    master that leaves ``hdd`` at 0 drops the unsprung ``m_w h''``); outputs as
+    :meth:`StateSpaceModel.fmi_outputs` names them, totals (wheel loads include Q0).
+    How a step is taken: :mod:`asymdyn.fmu_slave`. At run time the FMU needs a
+    Python 3 with NumPy and SciPy (the FMI wrapper starts it; ``pythonfmu`` itself is
+    inside the FMU).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    path : path-like
+        The ``.fmu`` file, written atomically.
+    outputs, points, unsprung
+        As :func:`to_statespace`.
+
+    Returns
+    -------
+    Path
+
+    Examples
+    --------
+    >>> import asymdyn, tempfile, os
+    >>> p = to_fmu(asymdyn.preset("paper-9dof"), os.path.join(tempfile.mkdtemp(), "coach.fmu"))
+    >>> p.name, p.stat().st_size > 10_000
+    ('coach.fmu', True)
+    """
+    import shutil
+    import tempfile
+
+    try:
+        from pythonfmu.builder import FmuBuilder
+    except ImportError:
+        raise InputError("--fmu", "pythonfmu is not installed (pip install 'asymdyn[fmi]')") from None
+    from asymdyn import fmu_slave
+
+    model = to_statespace(vehicle, outputs, points, unsprung)
+    with tempfile.TemporaryDirectory(prefix="asymdyn-fmu-") as tmp:
+        slave = Path(tmp) / "fmu_slave.py"
+        shutil.copy2(fmu_slave.__file__, slave)
+        model.save(Path(tmp) / "statespace.npz")
+        built = FmuBuilder.build_FMU(slave, dest=Path(tmp) / "out", project_files=[Path(tmp) / "statespace.npz"])
+        return write_atomic(path, Path(built).read_bytes())
