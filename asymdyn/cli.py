@@ -874,7 +874,8 @@ def random_cmd(
 )
 @_reference_option
 @_unsprung_option
-def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung):
+@click.option("--static", "static_figures", is_flag=True, help="PNG figures instead of interactive ones (plotly)")
+def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static_figures):
     """The main job (default: the asymmetric 9-DOF coach over a bump under the left
     wheels): modes and groups, static wheel loads, the response and its safety
     verdict, the permissible range of each asymmetry and a two-asymmetry map,
@@ -917,8 +918,10 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung):
         out.print(
             tables.ranges_table(job.random_ranges, job.reference, f"at {RANDOM_RISK_PER_KM:g} exceedances per km")
         )
-    _file_backend()
-    path = write_report(report_dir, report_context(job, verdict))
+    if static_figures:
+        _file_backend()
+    with err.status("drawing the report ..."):
+        path = write_report(report_dir, report_context(job, verdict, interactive=not static_figures))
     out.print(f"report: {path}")
 
 

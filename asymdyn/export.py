@@ -87,6 +87,10 @@ class StateSpaceModel:
     def fmi_inputs(self) -> list[str]:
         """The inputs' names as FMI 2 structured names: ``1L.hd`` is ``hd_1L``.
 
+        Returns
+        -------
+        list of str
+
         Examples
         --------
         >>> import asymdyn
@@ -98,6 +102,10 @@ class StateSpaceModel:
     def fmi_outputs(self) -> list[str]:
         """The outputs' names as FMI 2 structured names: ``wheel_load[1L]`` is
         ``wheel_load_1L``, ``qdd[body.w]`` is ``qdd_body_w``.
+
+        Returns
+        -------
+        list of str
 
         Examples
         --------
@@ -203,6 +211,14 @@ def to_statespace(
 def fmi_name(name: str) -> str:
     """A name FMI 2's structured naming accepts: letters, digits and ``_``, not
     starting with a digit.
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    str
 
     Examples
     --------

@@ -73,6 +73,18 @@ class AsymdynVehicle(Fmi2Slave):
         return E
 
     def do_step(self, current_time, step_size):
+        """One communication step (FMI 2 ``fmi2DoStep``): the state and the inputs'
+        Taylor continuation carried over `step_size` at once.
+
+        Parameters
+        ----------
+        current_time, step_size : float
+
+        Returns
+        -------
+        bool
+            True: the step is taken.
+        """
         zz = self.step_matrix(float(step_size)) @ np.concatenate([self.x, self.u])
         n2 = len(self.x)
         self.x, self.u = zz[:n2], zz[n2:]

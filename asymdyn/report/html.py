@@ -26,7 +26,10 @@ td.l, th.l { text-align: left; }
 .safe { background: #e3f5e1; border: 2px solid #3a8a35; } .unsafe { background: #fbe3e1; border: 2px solid #b3261e; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.4em 0; }
 .note { color: #555; font-size: 0.9em; }
-</style></head>
+.modes { display: grid; grid-template-columns: repeat(3, 1fr); gap: 6px; }
+.mode { border: 1px solid #ddd; }
+</style>
+{% if interactive %}<script>{{ plotly_js }}</script>{% endif %}</head>
 <body>
 <h1>asymdyn report: {{ vehicle }}</h1>
 <p class="note">{{ n_bodies }} bodies, {{ n_coords }} coordinates, {{ n_springs }} springs, {{ n_dampers }} dampers.
@@ -41,7 +44,7 @@ Scenario: {{ scenario }}. Angles in the paper's signs (+phix lowers the left sid
 <td>{{ '%.3f'|format(w.max_unloading_ratio) }}</td><td>{{ '%.3f'|format(w.t_worst_s) }}</td>
 <td>{{ '%.2f'|format(w.s_worst_m) }}</td><td class="l">{{ 'lost' if w.contact_lost else 'kept' }}</td></tr>
 {% endfor %}</table>
-<img alt="wheel loads against time" src="data:image/png;base64,{{ fig_response }}">
+{% if interactive %}{{ div_response }}{% else %}<img alt="wheel loads against time" src="data:image/png;base64,{{ fig_response }}">{% endif %}
 
 <h2>Permissible asymmetry</h2>
 <p class="note">Each asymmetry varied alone around its current value, the others as in the files; safe means
@@ -51,9 +54,9 @@ max dQ/Q0 &le; {{ limit }} and no loss of contact, with Q0 = {{ reference_text }
 {% for r in ranges %}<tr><td class="l">{{ r.param }}</td><td>{{ '%.4g'|format(r.value) }}</td>
 <td>[{{ '%.4g'|format(r.range[0]) }}, {{ '%.4g'|format(r.range[1]) }}]</td>
 <td>{{ r.text }}</td><td class="l">{{ r.critical }}</td></tr>{% endfor %}</table>
-<img alt="permissible ranges" src="data:image/png;base64,{{ fig_ranges }}">
+{% if interactive %}{{ div_ranges }}{% else %}<img alt="permissible ranges" src="data:image/png;base64,{{ fig_ranges }}">{% endif %}
 <h3>Two asymmetries together</h3>
-<img alt="asymmetry map" src="data:image/png;base64,{{ fig_map }}">
+{% if interactive %}{{ div_map }}{% else %}<img alt="asymmetry map" src="data:image/png;base64,{{ fig_map }}">{% endif %}
 
 {% if random %}<h2 id="random">Random track: the risk of reaching the unloading limit</h2>
 <p class="note">The wheel loads as Gaussian processes from the response spectrum over {{ '%.3g'|format(random.length_m/1e3) }} km
@@ -71,7 +74,7 @@ Linear, Gaussian, stationary.</p>
 <table><tr><th class="l">asymmetry</th><th>current</th><th>permissible</th><th class="l">critical wheel at the ends</th></tr>
 {% for r in random_ranges %}<tr><td class="l">{{ r.param }}</td><td>{{ '%.4g'|format(r.value) }}</td><td>{{ r.text }}</td>
 <td class="l">{{ r.critical }}</td></tr>{% endfor %}</table>
-<img alt="exceedance rate against each asymmetry" src="data:image/png;base64,{{ fig_random }}">{% endif %}
+{% if interactive %}{{ div_random }}{% else %}<img alt="exceedance rate against each asymmetry" src="data:image/png;base64,{{ fig_random }}">{% endif %}{% endif %}
 
 <h2>Twist test (EN 14363, standing on a twisted track)</h2>
 <p id="twist" class="verdict {{ 'safe' if twist and twist.safe else 'unsafe' }}">{{ twist_verdict }}</p>
@@ -90,7 +93,9 @@ Linear, Gaussian, stationary.</p>
 {% for m in modes %}<tr><td>{{ loop.index }}</td><td>{{ '%.4f'|format(m.f) }}</td><td>{{ '%.3f'|format(m.w) }}</td>
 <td class="l">{{ m.name }}</td>{% if damped %}<td>{{ '%.3f'|format(m.zeta) }}</td>{% endif %}</tr>{% endfor %}</table>
 <p>Uncoupled groups: {% for g in groups %}<b>{{ g.name }}</b> ({{ g.coordinates|join(', ') }}){{ '; ' if not loop.last }}{% endfor %}</p>
-<img alt="mode shapes" src="data:image/png;base64,{{ fig_modes }}">
+{% if interactive %}<p class="note">Each mode moves through one period: press play, or drag the phase; drag a scene to turn it.</p>
+<div class="modes">{% for d in div_modes %}<div class="mode">{{ d }}</div>{% endfor %}</div>
+{% else %}<img alt="mode shapes" src="data:image/png;base64,{{ fig_modes }}">{% endif %}
 
 <h2>Static wheel loads</h2>
 <table><tr><th class="l">wheel</th><th>X (m)</th><th>Y (m)</th><th>Q0 (kN)</th></tr>
@@ -101,6 +106,15 @@ Linear, Gaussian, stationary.</p>
 window.addEventListener("load", function () {
   var ok = Array.prototype.filter.call(document.images, function (i) { return i.complete && i.naturalWidth > 0; });
   document.body.setAttribute("data-images-rendered", String(ok.length));
+  // the interactive figures: how many drew, and each mode's frame as it plays
+  var plots = document.querySelectorAll(".js-plotly-plot");
+  Array.prototype.forEach.call(plots, function (gd) {
+    if (gd.on) { gd.on("plotly_animatingframe", function (e) { gd.setAttribute("data-frame", e.name); }); }
+  });
+  setTimeout(function () {
+    var drawn = Array.prototype.filter.call(plots, function (gd) { return gd._fullLayout && gd.querySelector(".main-svg"); });
+    document.body.setAttribute("data-plots-rendered", String(drawn.length));
+  }, 0);
 });
 </script>
 </body></html>

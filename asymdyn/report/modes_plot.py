@@ -14,32 +14,10 @@ import numpy as np  # noqa: E402
 
 from asymdyn.report.figures import save_figure  # noqa: E402
 
-from asymdyn.vehicle.assemble import System, point_rows  # noqa: E402
+from asymdyn.report.geometry import displacement, levels, outline  # noqa: E402
+from asymdyn.vehicle.assemble import System  # noqa: E402
 from asymdyn.vehicle.modal import Modes  # noqa: E402
 from asymdyn.vehicle.model import GROUND  # noqa: E402
-
-
-def _levels(vehicle) -> dict[str, int]:
-    """Drawing level of each body: 1 above the ground, one more per body below it."""
-    level = {GROUND: 0}
-    for _ in vehicle.bodies:
-        for link in vehicle.springs:
-            if link.lower in level:
-                level[link.upper] = max(level.get(link.upper, 0), level[link.lower] + 1)
-    return level
-
-
-def _outline(vehicle, body) -> np.ndarray:
-    at = [link.at for link in (*vehicle.springs, *vehicle.dampers) if body.name in (link.upper, link.lower)]
-    pts = np.array([*at, body.cog])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    pad = np.maximum(0.12 * (hi - lo), 0.25)
-    (x0, y0), (x1, y1) = lo - pad, hi + pad
-    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]])
-
-
-def _displacement(system: System, shape: np.ndarray, body, pts: np.ndarray) -> np.ndarray:
-    return point_rows(system, [(body.name, p) for p in np.atleast_2d(pts)]) @ shape
 
 
 def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3) -> Path:
@@ -64,8 +42,8 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
         The file written.
     """
     vehicle = system.vehicle
-    levels = _levels(vehicle)
-    outlines = {b.name: _outline(vehicle, b) for b in vehicle.bodies}
+    level = levels(vehicle)
+    outlines = {b.name: outline(vehicle, b) for b in vehicle.bodies}
     n = len(modes.omega)
     rows = math.ceil(n / columns)
     fig = plt.figure(figsize=(5.2 * columns, 3.6 * rows))
@@ -74,23 +52,23 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
     for i in range(n):
         ax = fig.add_subplot(rows, columns, i + 1, projection="3d")
         shape = modes.shapes[:, i]
-        peak = max(np.abs(_displacement(system, shape, b, outlines[b.name])).max() for b in vehicle.bodies) or 1.0
+        peak = max(np.abs(displacement(system, shape, b, outlines[b.name])).max() for b in vehicle.bodies) or 1.0
         scale = 0.35 / peak
         z = {}
         for bi, b in enumerate(vehicle.bodies):
             ring = outlines[b.name]
-            base = levels[b.name]
+            base = level[b.name]
             ax.plot(ring[:, 0], ring[:, 1], np.full(len(ring), base), color="0.75", lw=0.8, ls="--")
-            dz = base + scale * _displacement(system, shape, b, ring)
+            dz = base + scale * displacement(system, shape, b, ring)
             ax.plot(ring[:, 0], ring[:, 1], dz, color=colors[bi % len(colors)], lw=1.8, label=b.readable)
-            z[b.name] = lambda p, b=b, base=base: base + scale * _displacement(system, shape, b, np.atleast_2d(p))[0]
+            z[b.name] = lambda p, b=b, base=base: base + scale * displacement(system, shape, b, np.atleast_2d(p))[0]
         for link in vehicle.springs:
             top = z[link.upper](link.at)
             bottom = 0.0 if link.lower == GROUND else z[link.lower](link.at)
             ax.plot([link.at[0]] * 2, [link.at[1]] * 2, [bottom, top], color="0.35", lw=0.9)
         ax.set_title(f"{i + 1}: {modes.frequencies_hz[i]:.3g} Hz, {modes.names[i]}", fontsize=9)
         ax.set_box_aspect((span[0], max(span[1], 0.25 * span[0]), 0.35 * span[0]))
-        ax.set_zticks(range(max(levels.values()) + 1))
+        ax.set_zticks(range(max(level.values()) + 1))
         ax.set_xlabel("x (m)", fontsize=7)
         ax.set_ylabel("y (m)", fontsize=7)
         ax.tick_params(labelsize=6)

@@ -1,4 +1,5 @@
-"""The main job's HTML report, opened in headless Chromium."""
+"""The main job's HTML report with static figures (``--static``: PNGs), opened in headless
+Chromium; the interactive report is tested in test_interactive.py."""
 
 import os
 import shutil
@@ -23,7 +24,7 @@ def _chromium(*args):
 def report(tmp_path_factory):
     d = tmp_path_factory.mktemp("report")
     with pytest.raises(SystemExit) as exc:
-        main(["run", "--report", str(d)])
+        main(["run", "--static", "--report", str(d)])
     assert exc.value.code == 0
     return d / "index.html"
 
@@ -54,7 +55,7 @@ def test_a_random_scenario_adds_the_risk_section(tmp_path, capsys):
     scen = tmp_path / "random.toml"
     scen.write_text('speed = "160 km/h"\nduration = 4.0\ndt = 0.002\n[left]\nshape = "ore-b176"\nlevel = "high"\n')
     with pytest.raises(SystemExit) as exc:
-        main(["run", "paper-9dof-asymmetric", str(scen), "--report", str(tmp_path / "r")])
+        main(["run", "paper-9dof-asymmetric", str(scen), "--static", "--report", str(tmp_path / "r")])
     assert exc.value.code == 0
     html = (tmp_path / "r" / "index.html").read_text()
     dom = _chromium("--virtual-time-budget=10000", "--dump-dom", (tmp_path / "r" / "index.html").as_uri()).stdout
