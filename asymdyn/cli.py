@@ -97,6 +97,15 @@ def _at_least(n: int):
     return check
 
 
+def _inverse_rtol(ctx, param, value):
+    """The inverse's tolerance: from RTOL_FLOOR (rounding) up to 1, checked before any work."""
+    from asymdyn.carrier.inverse import RTOL_FLOOR
+
+    if not (RTOL_FLOOR <= value < 1):
+        raise InputError("--rtol", f"expected a tolerance from {RTOL_FLOOR:g} to 1, got {value!r}")
+    return value
+
+
 def _finite(ctx, param, value):
     if value is not None and not math.isfinite(value):
         raise InputError(_flag(param), f"must be a finite number, got {value}")
@@ -477,6 +486,41 @@ def asymmetry_cmd(
     out.print(res.describe(), markup=False)
 
 
+def _report_option(default: str):
+    """--report DIR: the folder of a report's index.html, checked before any work."""
+    return click.option(
+        "--report",
+        "report_dir",
+        callback=_output("folder"),
+        default=default,
+        show_default=True,
+        help="folder of the HTML report (index.html)",
+    )
+
+
+_static_option = click.option(
+    "--static", "static_figures", is_flag=True, help="PNG figures instead of interactive ones (plotly)"
+)
+
+
+def _inverse_options(f):
+    """--initial-rates and --rtol of the inverse problem (carrier inverse, carrier run)."""
+    f = click.option(
+        "--rtol",
+        type=float,
+        default=1e-8,
+        show_default=True,
+        callback=_inverse_rtol,
+        help="tolerance on the inverse's relative residual",
+    )(f)
+    return click.option(
+        "--initial-rates",
+        "initial_rates",
+        default=None,
+        help="phi'(0) of every flywheel, rad/s, comma-separated (default: the file's programmes at t = 0)",
+    )(f)
+
+
 @cli.group("carrier")
 def carrier_group():
     """A carrier driven by unbalanced flywheels (seed 001): equations, forward motion, inverse problem."""
@@ -538,15 +582,7 @@ def carrier_simulate_cmd(carrier_file, duration, dt, as_json, out_file, plot, rt
     callback=_output("folder"),
     help="write one CSV per flywheel (t,phi,rate,acceleration) for spin = {kind = 'table'}",
 )
-@click.option(
-    "--initial-rates",
-    "initial_rates",
-    default=None,
-    help="phi'(0) of every flywheel, rad/s, comma-separated (default: the file's programmes at t = 0)",
-)
-@click.option(
-    "--rtol", type=float, default=1e-8, show_default=True, callback=_finite, help="tolerance on the relative residual"
-)
+@_inverse_options
 @click.option(
     "--max-iterations", type=int, default=30, show_default=True, callback=_at_least(1), help="of the final solve"
 )
@@ -569,12 +605,7 @@ def carrier_inverse_cmd(
 
     system = carrier.load_carrier(carrier_file)
     motion = carrier.load_motion(motion_file)
-    rates = None
-    if initial_rates is not None:
-        try:
-            rates = [float(x) for x in initial_rates.split(",")]
-        except ValueError:
-            raise InputError("--initial-rates", f"expected comma-separated numbers, got {initial_rates!r}") from None
+    rates = _rates(initial_rates)
     with err.status("solving I phi'' + J phi' = P(t) by collocation over the horizon, then checking it forward ..."):
         sol = carrier.programmed_rotation(
             system, motion, rtol=rtol, initial_rates=rates, max_iterations=max_iterations, window=window
@@ -604,6 +635,68 @@ def carrier_inverse_cmd(
     if not sol.solved:
         doc = sol.to_dict()
         raise NotSolved(f"{doc['stopped_because']} (worst at t = {doc['worst_residual_at_s']:.6g} s)")
+
+
+@carrier_group.command("run")
+@click.argument("carrier_file")
+@click.argument("motion_file", required=False)
+@_report_option("carrier-report")
+@click.option(
+    "--duration",
+    type=float,
+    default=None,
+    callback=_positive,
+    help="of the forward run, s (default: the motion's, else 1)",
+)
+@click.option(
+    "--dt", type=float, default=None, callback=_positive, help="output step, s (default: the motion's, else 0.001)"
+)
+@_inverse_options
+@_static_option
+def carrier_run_cmd(carrier_file, motion_file, report_dir, duration, dt, initial_rates, rtol, static_figures):
+    """The carrier's main job: its description and equations, the forward motion of the
+    file's programmes, and with MOTION_FILE the flywheel programme that makes the carrier
+    move so (the inverse, checked forward) -- printed and written as an HTML report.
+
+    Exit status 0; 3 when the inverse misses --rtol (the report is written all the same).
+    """
+    from asymdyn import carrier
+    from asymdyn.carrier.job import carrier_job
+    from asymdyn.report.carrier_html import TEMPLATE, carrier_report_context
+    from asymdyn.report.html import write_report
+
+    system = carrier.load_carrier(carrier_file)
+    motion = carrier.load_motion(motion_file) if motion_file else None
+    rates = _rates(initial_rates)
+    with err.status("forward motion" + (", then the inverse problem and its forward check ..." if motion else " ...")):
+        job = carrier_job(system, motion, duration, dt, rtol=rtol, initial_rates=rates)
+    out.rule(f"asymdyn carrier run: {Path(carrier_file).name}")
+    doc = job.summary()
+    out.print(
+        f"{doc['flywheels']} flywheels, {doc['mounts']} mounts, total mass {doc['total_mass_kg']:.6g} kg", markup=False
+    )
+    out.print("forward: " + job.forward.describe(), markup=False)
+    if job.inverse is not None:
+        out.print("inverse: " + job.inverse.describe(), markup=False)
+    if static_figures:
+        _file_backend()
+    with err.status("drawing the report ..."):
+        ctx = carrier_report_context(job, Path(carrier_file).name, interactive=not static_figures)
+        path = write_report(report_dir, ctx, TEMPLATE)
+    out.print(f"report: {path}")
+    if not job.solved:
+        d = doc["inverse"]
+        raise NotSolved(f"{d['stopped_because']} (worst at t = {d['worst_residual_at_s']:.6g} s)")
+
+
+def _rates(text: str | None) -> list[float] | None:
+    """--initial-rates: comma-separated numbers, or None."""
+    if text is None:
+        return None
+    try:
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise InputError("--initial-rates", f"expected comma-separated numbers, got {text!r}") from None
 
 
 @cli.command("simulate")
@@ -861,20 +954,13 @@ def random_cmd(
 @cli.command("run")
 @click.argument("vehicle", required=False, default=presets.DEFAULT)
 @click.argument("scenario", required=False, default="bump-left")
-@click.option(
-    "--report",
-    "report_dir",
-    callback=_output("folder"),
-    default="report",
-    show_default=True,
-    help="folder of the HTML report (index.html)",
-)
+@_report_option("report")
 @click.option(
     "--limit", type=float, default=UNLOADING_LIMIT, show_default=True, callback=_limit, help="unloading-ratio limit"
 )
 @_reference_option
 @_unsprung_option
-@click.option("--static", "static_figures", is_flag=True, help="PNG figures instead of interactive ones (plotly)")
+@_static_option
 def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static_figures):
     """The main job (default: the asymmetric 9-DOF coach over a bump under the left
     wheels): modes and groups, static wheel loads, the response and its safety

@@ -68,6 +68,8 @@ from asymdyn.validation import Frozen, check_memory, input_error
 ANGLE_NAMES = {"ship": ("psi", "theta", "phi"), "aircraft": ("theta", "psi", "phi"), "euler": ("psi", "theta", "phi")}
 POSITION = ("t", "x", "y", "z")
 
+RTOL_FLOOR = 1e-12  # the smallest --rtol: the equations' residual reaches ~1e-15 of max |P| at best
+
 
 class Motion(Frozen):
     """A prescribed carrier motion q1(t) = (O1 in E0, three angles of the file's sequence).
@@ -451,8 +453,9 @@ def programmed_rotation(
     m = asm.m
     if m == 0:
         raise InputError("flywheels", "the inverse problem needs at least one flywheel")
-    if not (0 < rtol < 1):
-        raise InputError("--rtol", f"expected a tolerance between 0 and 1, got {rtol!r}")
+    if not (RTOL_FLOOR <= rtol < 1):
+        # below the floor the residual is rounding: the Newton steps (to 1e-3 rtol) cannot meet it
+        raise InputError("--rtol", f"expected a tolerance from {RTOL_FLOOR:g} to 1, got {rtol!r}")
     base = static_equilibrium(asm) if motion.relative_to == "equilibrium" else None
     q, qd, qdd = functions or motion.functions(base, system.angles)
     kind = "exact" if m == 6 else ("least-squares" if m < 6 else "least-effort")
@@ -625,7 +628,14 @@ def _forward_check(system, t, phi, rate, acc, q, qd, rtol, atol):
     A0, _ = kinematic_matrices(system.angles, q(0.0), qd(0.0))
     dt = float(t[1] - t[0])
     fwd = simulate(
-        system, float(t[-1]), dt, programmes=progs, q0=q(0.0), V0=A0 @ qd(0.0), rtol=min(1e-3 * rtol, 1e-11), atol=atol
+        system,
+        float(t[-1]),
+        dt,
+        programmes=progs,
+        q0=q(0.0),
+        V0=A0 @ qd(0.0),
+        rtol=max(min(1e-3 * rtol, 1e-11), 1e-13),
+        atol=atol,
     )
     Qp = np.asarray(q(fwd.dataset.time.values))
     ep = float(np.abs(fwd.dataset.position.values - Qp[:, :3]).max())

@@ -13,11 +13,7 @@ import jinja2
 from asymdyn.io import write_atomic
 from asymdyn.report.figures import save_figure
 
-TEMPLATE = """<!doctype html>
-<html lang="en"><head><meta charset="utf-8">
-<title>asymdyn report: {{ vehicle }}</title>
-<style>
-body { font-family: system-ui, sans-serif; max-width: 1150px; margin: 1.5em auto; color: #222; }
+STYLE = """body { font-family: system-ui, sans-serif; max-width: 1150px; margin: 1.5em auto; color: #222; }
 h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; }
 td, th { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; } th { background: #f3f3f3; }
@@ -28,7 +24,33 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.4em 0; }
 .note { color: #555; font-size: 0.9em; }
 .modes { display: grid; grid-template-columns: repeat(3, 1fr); gap: 6px; }
 .mode { border: 1px solid #ddd; }
-</style>
+"""
+"""The reports' one style sheet (vehicle and carrier)."""
+
+RENDER_SCRIPT = """<script>
+window.addEventListener("load", function () {
+  var ok = Array.prototype.filter.call(document.images, function (i) { return i.complete && i.naturalWidth > 0; });
+  document.body.setAttribute("data-images-rendered", String(ok.length));
+  // the interactive figures: how many drew, and each mode's frame as it plays
+  var plots = document.querySelectorAll(".js-plotly-plot");
+  Array.prototype.forEach.call(plots, function (gd) {
+    if (gd.on) { gd.on("plotly_animatingframe", function (e) { gd.setAttribute("data-frame", e.name); }); }
+  });
+  setTimeout(function () {
+    var drawn = Array.prototype.filter.call(plots, function (gd) { return gd._fullLayout && gd.querySelector(".main-svg"); });
+    document.body.setAttribute("data-plots-rendered", String(drawn.length));
+  }, 0);
+});
+</script>
+"""
+"""Marks on <body> how many images and plots drew, and on each animated plot its frame
+(what the browser tests read)."""
+
+TEMPLATE = """<!doctype html>
+<html lang="en"><head><meta charset="utf-8">
+<title>asymdyn report: {{ vehicle }}</title>
+<style>
+{{ style }}</style>
 {% if interactive %}<script>{{ plotly_js }}</script>{% endif %}</head>
 <body>
 <h1>asymdyn report: {{ vehicle }}</h1>
@@ -102,21 +124,7 @@ Linear, Gaussian, stationary.</p>
 {% for w in static %}<tr><td class="l">{{ w.name }}</td><td>{{ '%.3f'|format(w.at[0]) }}</td><td>{{ '%.3f'|format(w.at[1]) }}</td>
 <td>{{ '%.3f'|format(w.load_n/1e3) }}</td></tr>{% endfor %}</table>
 <p class="note">Total weight {{ '%.2f'|format(total_weight/1e3) }} kN. asymdyn {{ version }}.</p>
-<script>
-window.addEventListener("load", function () {
-  var ok = Array.prototype.filter.call(document.images, function (i) { return i.complete && i.naturalWidth > 0; });
-  document.body.setAttribute("data-images-rendered", String(ok.length));
-  // the interactive figures: how many drew, and each mode's frame as it plays
-  var plots = document.querySelectorAll(".js-plotly-plot");
-  Array.prototype.forEach.call(plots, function (gd) {
-    if (gd.on) { gd.on("plotly_animatingframe", function (e) { gd.setAttribute("data-frame", e.name); }); }
-  });
-  setTimeout(function () {
-    var drawn = Array.prototype.filter.call(plots, function (gd) { return gd._fullLayout && gd.querySelector(".main-svg"); });
-    document.body.setAttribute("data-plots-rendered", String(drawn.length));
-  }, 0);
-});
-</script>
+{{ render_script }}
 </body></html>
 """
 
@@ -142,7 +150,7 @@ def png_base64(draw, *args) -> str:
         return base64.b64encode(p.read_bytes()).decode()
 
 
-def write_report(directory: str | os.PathLike, context: dict) -> Path:
+def write_report(directory: str | os.PathLike, context: dict, template: str = TEMPLATE) -> Path:
     """Render the report into `directory`/index.html (atomically).
 
     Parameters
@@ -150,14 +158,19 @@ def write_report(directory: str | os.PathLike, context: dict) -> Path:
     directory : path-like
         Folder of ``index.html`` (made if missing).
     context : dict
-        :func:`asymdyn.run.report_context`.
+        :func:`asymdyn.run.report_context` (or the carrier's).
+    template : str
+        The jinja2 template: the vehicle report's, or
+        :data:`asymdyn.report.carrier_html.TEMPLATE`.
 
     Returns
     -------
     Path
         ``index.html``.
     """
-    html = jinja2.Environment(autoescape=True).from_string(TEMPLATE).render(**context)
+    from markupsafe import Markup
+
+    html = jinja2.Environment(autoescape=True).from_string(template).render(style=Markup(STYLE), render_script=Markup(RENDER_SCRIPT), **context)
     return write_atomic(Path(directory) / "index.html", html)
 
 

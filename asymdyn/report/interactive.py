@@ -403,3 +403,124 @@ def map_figure(result):
         legend={"x": 0, "y": 1.08, "orientation": "h"},
     )
     return fig
+
+
+def carrier_motion_figure(ds, prescribed=None, title: str = "carrier motion"):
+    """A carrier run against time, panels sharing the time axis: O1's position, the
+    angles, the mount forces (when there are mounts) and the flywheels' spin rates;
+    `prescribed` (N, 6) dashed. Hover gives the values.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A carrier forward run's dataset (:class:`~asymdyn.carrier.CarrierResponse`).
+    prescribed : ndarray (N, 6), optional
+    title : str
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    from plotly.subplots import make_subplots
+
+    import plotly.graph_objects as go
+
+    t = ds.time.values
+    mounts = ds.sizes.get("mount", 0)
+    rows = 4 if mounts else 3
+    labels = ["O1 in E0 (mm)", f"angles, {ds.attrs['angles']} (mrad)"] + (["mount forces (kN)"] if mounts else [])
+    labels.append("spin rate (rad/s)")
+    fig = make_subplots(rows=rows, cols=1, shared_xaxes=True, vertical_spacing=0.04)
+    palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
+
+    def line(y, name, row, k, dash=None, group=None):
+        fig.add_trace(
+            go.Scatter(
+                x=t,
+                y=y,
+                name=name,
+                mode="lines",
+                legendgroup=group or name,
+                showlegend=dash is None,
+                line={"width": 1.2 if dash is None else 1.0, "dash": dash, "color": palette[k % len(palette)]},
+                hovertemplate=f"{name}: %{{y:.5g}}<extra></extra>",
+            ),
+            row=row,
+            col=1,
+        )
+
+    for i, a in enumerate(("x", "y", "z")):
+        line(1e3 * ds.position.values[:, i], a, 1, i)
+        if prescribed is not None:
+            line(1e3 * prescribed[:, i], f"{a} prescribed", 1, i, dash="dash", group=a)
+    for i, a in enumerate(ds.angle.values):
+        line(1e3 * ds.angles.values[:, i], str(a), 2, 3 + i)
+        if prescribed is not None:
+            line(1e3 * prescribed[:, 3 + i], f"{a} prescribed", 2, 3 + i, dash="dash", group=str(a))
+    if mounts:
+        for j in range(mounts):
+            for i, a in enumerate(("x", "y", "z")):
+                line(ds.mount_force.values[:, j, i] / 1e3, f"mount {j + 1} F{a}", 3, 3 * j + i)
+    for s in range(ds.sizes["flywheel"]):
+        line(ds.phi_rate.values[:, s], f"flywheel {s + 1}", rows, s)
+    for r, lab in enumerate(labels, start=1):
+        fig.update_yaxes(title={"text": lab, "font": {"size": 10}}, row=r, col=1)
+    fig.update_xaxes(title={"text": "time (s)"}, row=rows, col=1)
+    fig.update_layout(
+        title={"text": title, "font": {"size": 13}}, height=250 * rows, hovermode="x unified", legend={"font": {"size": 9}}
+    )
+    return fig
+
+
+def programme_figure(solution):
+    """The flywheel programme an inverse found: each flywheel's rate and acceleration
+    against time, and the relative residual of the equations (log scale) with the
+    tolerance and the instants where det I changes sign.
+
+    Parameters
+    ----------
+    solution : InverseSolution
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    from plotly.subplots import make_subplots
+
+    import plotly.graph_objects as go
+
+    t = solution.t
+    fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.05)
+    for s in range(solution.phi.shape[1]):
+        for row, y in ((1, solution.phi_rate[:, s]), (2, solution.phi_acc[:, s])):
+            fig.add_trace(
+                go.Scatter(
+                    x=t,
+                    y=y,
+                    name=f"flywheel {s + 1}",
+                    legendgroup=str(s),
+                    showlegend=row == 1,
+                    mode="lines",
+                    hovertemplate=f"flywheel {s + 1}: %{{y:.6g}}<extra></extra>",
+                ),
+                row=row,
+                col=1,
+            )
+    rel = np.maximum(solution.relative_residual, 1e-300)
+    fig.add_trace(
+        go.Scatter(x=t, y=rel, name="relative residual", mode="lines", line={"color": "black"}), row=3, col=1
+    )
+    fig.add_hline(y=solution.rtol, line={"color": "red", "dash": "dash"}, row=3, col=1)
+    for ts in solution.singular_times[:200]:
+        fig.add_vline(x=float(ts), line={"color": "orange", "width": 0.5}, row=3, col=1)
+    fig.update_yaxes(type="log", row=3, col=1)
+    for r, lab in enumerate(("phi' (rad/s)", "phi'' (rad/s^2)", "|R| / max |P|"), start=1):
+        fig.update_yaxes(title={"text": lab, "font": {"size": 10}}, row=r, col=1)
+    fig.update_xaxes(title={"text": "time (s)"}, row=3, col=1)
+    fig.update_layout(
+        title={"text": "the programme found (det I changes sign at the orange lines)", "font": {"size": 13}},
+        height=720,
+        hovermode="x unified",
+        legend={"font": {"size": 9}},
+    )
+    return fig
