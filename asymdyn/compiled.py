@@ -1,5 +1,7 @@
 """Compiled inner loops (numba): the few loops that run once per sample and cannot be
-written as whole-array operations -- recursions whose every step needs the last one.
+written as whole-array operations -- recursions whose every step needs the last one --
+and one whole-array operation NumPy does slowly (the complex reciprocal of the random
+spectra's resolvent: Smith's scaled division, about 10 ns a value, 1 ns here).
 
 Each is compiled on its first call and cached on disk (``cache=True``), so the command
 line starts without importing numba and later processes load the machine code. Arrays
@@ -388,5 +390,51 @@ def _count_kernel():
                 else:
                     i = int(b) + 1
                 histogram[j, i] += 1
+
+    return kernel
+
+
+def apply_resolvent(R, lam, w) -> None:
+    """``R[b, k, f] /= (i w[f] - lam[b, k])`` in place: the modal inputs of a block of
+    frequencies through each mode's resolvent (random-track spectra).
+
+    The division is the plain one, ``conj(d) / |d|^2``: d is never near 0 or overflow
+    here (lam has a negative real part, or is an undamped pole that numpy's division
+    would also send to inf).
+
+    Parameters
+    ----------
+    R : ndarray (B, m, F) complex
+        Updated in place.
+    lam : ndarray (B, m) complex
+    w : ndarray (F,)
+        rad/s.
+
+    Examples
+    --------
+    >>> R = np.ones((1, 1, 2), complex)
+    >>> apply_resolvent(R, np.array([[-1.0 + 0j]]), np.array([0.0, 1.0]))
+    >>> np.round(R[0, 0], 12).tolist()
+    [(1+0j), (0.5-0.5j)]
+    """
+    _resolvent_kernel()(R, lam, w)
+
+
+@functools.cache
+def _resolvent_kernel():
+    import numba
+
+    @numba.njit(cache=True, nogil=True, fastmath=FASTMATH)
+    def kernel(R, lam, w):  # pragma: no cover - compiled
+        B, m, F = R.shape
+        for b in range(B):
+            for k in range(m):
+                lr, li = lam[b, k].real, lam[b, k].imag
+                for f in range(F):
+                    dr, di = -lr, w[f] - li
+                    s = 1.0 / (dr * dr + di * di)
+                    x = R[b, k, f]
+                    # x / d = x conj(d) / |d|^2
+                    R[b, k, f] = complex((x.real * dr + x.imag * di) * s, (x.imag * dr - x.real * di) * s)
 
     return kernel

@@ -37,6 +37,10 @@ RESPONSE_CHUNK = 8192
 #: Variants per vectorised pass of the batched engine (small temporaries again).
 BATCH_SUB = 32
 
+#: Variants per pass of the random-track spectra (no time axis: a larger pass spends
+#: less on Python per variant; 64 measured fastest on 2 cores, benchmarks/bench_random.py).
+SPECTRAL_BATCH = 64
+
 #: Variants per stored chunk (Parquet part) of a sweep: what an interruption can lose.
 SWEEP_CHUNK = 64
 

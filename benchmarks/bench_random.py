@@ -30,10 +30,14 @@ def main() -> None:
     space = ParameterSpace(v, sc)
     crit = RandomUnloading(limit=1e-4, level=0.3)  # a level the MC run reaches often enough to count
     vals = np.linspace(-0.3, 0.3, args.variants)[:, None]
-    evaluate(space, ["bodies.body.cog.y"], vals[:64], criterion=crit)  # warm
-    t0 = time.perf_counter()
+    # warm: the compiled and cached paths, and this machine's slow first touch of fresh memory
     evaluate(space, ["bodies.body.cog.y"], vals, criterion=crit)
-    t_spec = time.perf_counter() - t0
+    runs = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        evaluate(space, ["bodies.body.cog.y"], vals, criterion=crit)
+        runs.append(time.perf_counter() - t0)
+    t_spec = min(runs)
     # the same rate for one variant (the file's own) by Monte Carlo: down-crossings counted
     t0 = time.perf_counter()
     mc = monte_carlo(v, sc.model_copy(update={"left": sc.left.model_copy(update={"points_per_wavelength": 32})}),
@@ -46,7 +50,10 @@ def main() -> None:
     mc_rate = mc.exceedances[j] / km
     se = np.sqrt(max(mc.exceedances[j], 1)) / km
     print(f"9-DOF coach, ORE B176 high at 160 km/h, {args.variants:,} variants of bodies.body.cog.y")
-    print(f"  spectral, batched:  {args.variants / t_spec:10,.0f} variants/s   (goal >= 10,000)")
+    print(
+        f"  spectral, batched:  {args.variants / t_spec:10,.0f} variants/s   (goal >= 10,000; the two timed runs:"
+        f" {', '.join(f'{args.variants / r:,.0f}' for r in runs)})"
+    )
     print(
         f"  Monte Carlo, one variant over {km:,.1f} km: {t_mc:6.2f} s -> ratio {t_mc * args.variants / t_spec:,.0f} x"
     )

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from asymdyn.defaults import BATCH_SUB, Q0_REFERENCE
+from asymdyn.defaults import BATCH_SUB, Q0_REFERENCE, SPECTRAL_BATCH
 from asymdyn.errors import InputError
 from asymdyn.validation import check_memory
 from asymdyn.vehicle.batch import Topology, wheel_load_extremes
@@ -365,7 +365,7 @@ def _evaluate_random(space, paths, values, vvals, reasons, sc_cols, criterion, p
         f = frequency_grid(system, sc)
         x = positions[members[0]][:, 0]
         members = np.array(members)
-        batches = [members[k0 : k0 + BATCH_SUB] for k0 in range(0, len(members), BATCH_SUB)]
+        batches = [members[k0 : k0 + SPECTRAL_BATCH] for k0 in range(0, len(members), SPECTRAL_BATCH)]
 
         def run(idx, sc=sc, f=f, x=x):
             return criterion.spectral_rates(top, vvals[idx], sc, x, space.unsprung, f)

@@ -178,24 +178,30 @@ def wheel_load_extremes(
 
 #: Frequencies per pass of :func:`wheel_load_spectra` (its temporaries, ~1 MB a pass of
 #: 32 variants, stay in cache: about 1.5 times faster than all 417 at once).
-SPECTRUM_BLOCK = 128
+SPECTRUM_BLOCK = 64
 
 
-def _block_psd(w, Om, S, supports_x, side, lam, CV, WB, D) -> np.ndarray:
-    """The PSD of the dynamic wheel loads over one block of frequencies, (B, F, nw)."""
-    B, m = lam.shape
-    F = len(w)
-    P = np.exp(1j * Om[:, None] * supports_x[None, :])[:, :, None] * side[None]  # (F, ns, 2)
-    P2 = np.ascontiguousarray(P.transpose(1, 0, 2).reshape(len(supports_x), 2 * F))  # columns (f, side)
-    w2 = np.repeat(w, 2)  # the frequency of each column
-    # every product is one BLAS call over the block: (B, rows, ns) @ (ns, 2F)
-    R = (WB @ P2).reshape(B, m, F, 2)  # modal inputs
-    R *= (1.0 / (1j * w[None, None, :] - lam[:, :, None]))[..., None]
-    # the direct terms D_h + i omega D_h' - omega^2 D_u as one product: the frequency factors
-    # go with the (shared) profile columns, not with every variant
-    Pd = np.concatenate([P2, (1j * w2) * P2, -(w2**2) * P2])  # (3 ns, 2F)
-    Hs = (CV @ R.reshape(B, m, 2 * F) + D @ Pd).reshape(B, -1, F, 2)  # (B, nw, F, 2)
-    H0, H1 = Hs[..., 0], Hs[..., 1]
+def _block_psd(w, Om, S, rails, lam, CV) -> np.ndarray:
+    """The PSD of the dynamic wheel loads over one block of frequencies, (B, F, nw).
+
+    `rails` holds, per rail, the X of the supports it moves, their share of it (1, or
+    0.5 on the centre line), and those supports' columns of W B and of (D_h, D_h', D_u):
+    each rail's input reaches only its own supports, so its products are that narrow."""
+    from asymdyn.compiled import apply_resolvent
+
+    H = []
+    for x, share, WBr, Dr in rails:
+        P = np.exp(1j * Om[None, :] * x[:, None]) * share[:, None]  # (k, F)
+        R = WBr @ P  # modal inputs (B, m, F): one BLAS call over the block
+        apply_resolvent(R, lam, w)  # / (i w - lam), compiled (numpy's complex division is slow)
+        # the direct terms D_h + i omega D_h' - omega^2 D_u as one product, the frequency
+        # factors with the (shared) profile columns; D is real: a real product on the
+        # interleaved (re, im) columns, read back as complex (a quarter of the work)
+        Pd = np.concatenate([P, (1j * w) * P, -(w**2) * P])  # (3k, F)
+        Hr = (Dr @ Pd.view(np.float64)).view(np.complex128)
+        Hr += CV @ R
+        H.append(Hr)  # (B, nw, F)
+    H0, H1 = H
     G = S[:, 0, 0] * (H0.real**2 + H0.imag**2) + S[:, 1, 1] * (H1.real**2 + H1.imag**2)
     G += 2 * S[:, 0, 1] * (H0 * H1.conj()).real
     return np.swapaxes(G, 1, 2)
@@ -341,13 +347,17 @@ def wheel_load_spectra(
     w = 2 * np.pi * np.asarray(f, dtype=float)
     Om = w / speed
     Y = np.array([s.at[1] for s in top.supports])
-    side = np.column_stack(
-        [np.where(Y > 0, 1.0, np.where(Y < 0, 0.0, 0.5)), np.where(Y < 0, 1.0, np.where(Y > 0, 0.0, 0.5))]
-    )
     S = cross_spectrum(f / speed) / speed  # (F, 2, 2), per Hz; real and symmetric
-    D = np.concatenate([Dh, Dhd, Du], axis=2)  # (B, nw, 3 ns)
+    rails = []
+    for on_rail in (Y >= 0, Y <= 0):  # left (Y > 0), right (Y < 0); the centre line on both, half each
+        j = np.nonzero(on_rail)[0]
+        share = np.where(Y[j] == 0, 0.5, 1.0)
+        Dr = np.ascontiguousarray(np.concatenate([Dh[:, :, j], Dhd[:, :, j], Du[:, :, j]], axis=2))
+        rails.append((np.asarray(supports_x, dtype=float)[j], share, np.ascontiguousarray(WB[:, :, j]), Dr))
     G = np.empty((B, len(w), Cx.shape[1]))
-    for f0 in range(0, len(w), SPECTRUM_BLOCK):  # blocks of frequencies: the temporaries stay in cache
-        sl = slice(f0, f0 + SPECTRUM_BLOCK)
-        G[:, sl] = _block_psd(w[sl], Om[sl], S[sl], supports_x, side, lam, CV, WB, D)
+    # blocks of frequencies, of even size: the temporaries stay in cache
+    size = -(-len(w) // -(-len(w) // SPECTRUM_BLOCK))
+    for f0 in range(0, len(w), size):
+        sl = slice(f0, f0 + size)
+        G[:, sl] = _block_psd(w[sl], Om[sl], S[sl], rails, lam, CV)
     return Q0, G

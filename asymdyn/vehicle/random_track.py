@@ -27,11 +27,15 @@ spectra used here are the same, zero outside: the integrals run over
 ``f = v / wavelength_max .. v / wavelength_min`` and are finite whatever the moment. They
 do depend on the short-wavelength end -- the unsprung term grows as ``omega^4 S`` and
 dominates m2 and m4 -- so the figures hold for the profile as specified, not for a
-rail with shorter wavelengths. The grid is geometric with ``max(200, 20 / zeta_min)``
-points per decade (zeta_min the smallest damping ratio, at least 0.002), so that every
-resonance peak has 20 or more points across its half-power width; on the coach (ORE
-B176) and on ISO 8608 tracks the trapezoidal rule on it is within 2e-5 of sigma and
-1e-4 of the rates of a grid 20 times finer (a test doubles the points).
+rail with shorter wavelengths. The grid is geometric with ``max(60, 6 / zeta_min)``
+points per decade (zeta_min the smallest damping ratio, at least 0.002) and an even
+number of intervals, and the moments are integrated by Simpson's rule in ``ln f``
+(``m_j = int G w^j f d(ln f)``), fourth order: every resonance peak has about 5 points
+across its half-power width. Against a reference (the trapezoidal rule on 4,000 points
+per decade) it is within 3e-6 of m0 and 8e-6 of m4 on the coach (ORE B176), 1e-6 on
+the road vehicle (ISO 8608 D), and 6e-6 with the coach's dampers at a tenth (zeta_min
+0.01): more accurate than the trapezoidal rule on 200 points per decade (1.4e-4 of m4
+on the coach), with 3.4 times fewer points. Tests hold the first and the last.
 
 Assumptions: linear (bilateral contact -- lift-off would end the Gaussian model, so
 a rate near the level ``Q = 0`` is an upper bound), Gaussian and stationary (a
@@ -40,11 +44,13 @@ constant speed over homogeneous track).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import cast
 
 import numpy as np
+from scipy.integrate import simpson
 from scipy.special import ndtri
 
 from asymdyn.errors import InputError
@@ -168,6 +174,39 @@ class RandomTrackStatistics:
         )
 
 
+def moment_weights(f: np.ndarray) -> np.ndarray:
+    """Quadrature weights of the spectral moments m0, m2, m4 on a grid: Simpson's rule in
+    ``ln f`` (module docstring), ``m_j = sum_k weights[k, j] G(f_k)``.
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Hz, increasing (geometric for the rule's full order).
+
+    Returns
+    -------
+    ndarray (F, 3)
+
+    Examples
+    --------
+    >>> f = np.geomspace(1.0, 10.0, 41)
+    >>> round(float(moment_weights(f)[:, 0].sum()), 5)  # int_1^10 df = 9
+    9.0
+    """
+    f = np.ascontiguousarray(f, dtype=float)
+    return _moment_weights(f.tobytes()).copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _moment_weights(key: bytes) -> np.ndarray:
+    """:func:`moment_weights` for a grid given by its bytes (a sweep calls it per batch)."""
+    f = np.frombuffer(key, dtype=float)
+    # the weights of scipy's Simpson rule for this grid: the rule applied to unit vectors
+    base = simpson(np.eye(len(f)), x=np.log(f), axis=0) * f
+    w = 2 * np.pi * f
+    return np.column_stack([base, base * w**2, base * w**4])
+
+
 def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) -> dict[str, np.ndarray]:
     """The Gaussian-process figures of wheel loads from their PSD (module docstring).
 
@@ -190,8 +229,7 @@ def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) 
         ``sigma, sigma_rate, bandwidth, nu0, rate`` (Hz), ``probability``,
         ``expected_max_ratio``, ``q_99_85``.
     """
-    w = (2 * np.pi * np.asarray(f, dtype=float))[:, None]
-    m0, m2, m4 = (np.trapezoid(G * w**j, f, axis=-2) for j in (0, 2, 4))
+    m0, m2, m4 = np.moveaxis(np.einsum("...fw,fj->...jw", G, moment_weights(f)), -2, 0)
     sigma = np.sqrt(m0)
     nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
     a = Qs - (1 - limit) * Q0  # how far below its mean the level lies
@@ -257,9 +295,10 @@ def frequency_grid(system, scenario) -> np.ndarray:
     if system.damped:
         dm = damped_modes(system)
         zeta = float(np.clip(np.min(dm.damping_ratio), 0.002, 1.0))
-    per_decade = int(np.ceil(max(200.0, 20.0 / zeta)))
-    count = int(np.ceil(np.log10(hi / lo) * per_decade)) + 1
-    return np.geomspace(lo, hi, count)
+    per_decade = max(60.0, 6.0 / zeta)
+    intervals = int(np.ceil(np.log10(hi / lo) * per_decade))
+    intervals += intervals % 2  # Simpson's rule: an even number of intervals
+    return np.geomspace(lo, hi, intervals + 1)
 
 
 def wheel_load_statistics(

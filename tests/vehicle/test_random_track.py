@@ -11,13 +11,35 @@ from asymdyn.vehicle.random_track import monte_carlo, wheel_load_statistics
 ORE = {"speed": "160 km/h", "dt": 0.001, "left": {"shape": "ore-b176", "level": "high", "points_per_wavelength": 32}}
 
 
-def test_the_grid_has_converged():
+def _reference_moments(v, sc):
+    """m0, m2, m4 of every wheel by the trapezoidal rule on 4,000 points per decade."""
+    from asymdyn.vehicle.assemble import assemble
+    from asymdyn.vehicle.frequency import outputs, response_psd
+
+    s = assemble(v)
+    lo, hi = sc.speed / sc.left.wavelength_max, sc.speed / sc.left.wavelength_min
+    f = np.geomspace(lo, hi, int(4000 * np.log10(hi / lo)) + 1)
+    G = response_psd(s, sc.speed, f, sc.left.cross_spectrum, outputs(s, coordinates=False, wheels=True))
+    w = 2 * np.pi * f[:, None]
+    return [np.trapezoid(G * w**j, f, axis=0) for j in (0, 2, 4)]
+
+
+@pytest.mark.parametrize("damping", [1.0, 0.1])
+def test_the_grid_has_converged(damping):
+    """Simpson's rule in ln f on max(60, 6/zeta) points per decade against the
+    trapezoidal rule on 4,000: the coach as it is (zeta_min 0.1) and with its dampers at
+    a tenth (0.01, sharp peaks)."""
     v, sc = preset("paper-9dof-asymmetric"), scenario_from_dict(ORE)
-    a, b = wheel_load_statistics(v, sc), wheel_load_statistics(v, sc, refine=2)
+    v = v.model_copy(update={"dampers": tuple(d.model_copy(update={"c": d.c * damping}) for d in v.dampers)})
+    st = wheel_load_statistics(v, sc)
+    m0, m2, _ = _reference_moments(v, sc)
+    sigma = np.array([w.sigma_n for w in st.wheels])
+    nu0 = np.array([w.upcrossing_rate_hz for w in st.wheels])
+    np.testing.assert_allclose(sigma, np.sqrt(m0), rtol=1e-5)
+    np.testing.assert_allclose(nu0, np.sqrt(m2 / m0) / (2 * np.pi), rtol=1e-5)
+    a, b = st, wheel_load_statistics(v, sc, refine=2)
     for x, y in zip(a.wheels, b.wheels):
-        assert x.sigma_n == pytest.approx(y.sigma_n, rel=1e-5)
-        assert x.upcrossing_rate_hz == pytest.approx(y.upcrossing_rate_hz, rel=1e-4)
-        assert x.exceedance_rate_hz == pytest.approx(y.exceedance_rate_hz, rel=1e-3)
+        assert x.exceedance_rate_hz == pytest.approx(y.exceedance_rate_hz, rel=1e-4)
         assert x.bandwidth == pytest.approx(y.bandwidth, rel=1e-4)
 
 
@@ -104,8 +126,9 @@ def test_the_batched_random_criterion_against_one_vehicle_at_a_time():
         st = wheel_load_statistics(Vehicle.model_validate(doc), sc)
         assert tab.worst_wheel[i] == st.worst.name
         # the sweep keeps the file's frequency grid for every variant, the single run makes
-        # its own from the variant's damping: they agree to the grid's convergence
-        assert tab.worst_ratio[i] == pytest.approx(st.worst.exceedance_rate_per_km, rel=1e-5)
+        # its own from the variant's damping: they agree to the grid's convergence (the
+        # rate of a level ~6 sigma away amplifies m0's 3e-6 about twenty times)
+        assert tab.worst_ratio[i] == pytest.approx(st.worst.exceedance_rate_per_km, rel=2e-4)
     r = permissible_range(space, "bodies.body.cog.y", -0.6, 0.6, RandomUnloading(limit=1e-4))
     for c in r.critical:
         assert c["max_unloading_ratio"] == pytest.approx(1e-4, rel=0.05)
