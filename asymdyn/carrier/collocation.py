@@ -376,6 +376,28 @@ class Collocation:
         )
         return r.ravel() / scale, Js, Jc
 
+    def constraints(self, x: np.ndarray, B, c, scale: float, equations_hard: bool) -> np.ndarray:
+        """The hard rows' values at x, in the order of the Newton system: the scaled stage
+        equations (when hard), continuity, the boundary rows ``B x - c``.
+
+        Parameters
+        ----------
+        x : ndarray (n_unknowns,)
+        B, c
+            The boundary rows.
+        scale : float
+        equations_hard : bool
+
+        Returns
+        -------
+        ndarray
+        """
+        phi, phid, a = self.unpack(x)
+        parts = [self.continuity(phi, phid, a).ravel(), B @ x - c]
+        if equations_hard:
+            parts.insert(0, self.stage_residual(x).ravel() / scale)
+        return np.concatenate(parts)
+
     def effort_weights(self) -> np.ndarray:
         """Diagonal of the effort norm ``sum_k h sum_j b_j |a_kj|^2`` on the unknown vector.
 
@@ -446,16 +468,31 @@ class Collocation:
             if soft is not None:
                 S, d = soft
                 G, g = G + S.T @ S, g + S.T @ (S @ x - d)
-            dx = _kkt(G, g, H, hv)
-            lam = _damping(self, x, dx, B, c, scale, equations_hard, rtol**2 * (len(hv) + len(fs)))
+            step_of = _kkt(G, H)
+            dx = step_of(g, hv)
+            allowed = max(rtol, 1e-7) ** 2 * (len(hv) + len(fs))
+            lam = _damping(self, x, dx, B, c, scale, equations_hard, allowed)
+            if lam < 1.0:
+                # The full step breaks the constraints more than the linearisation says (their
+                # curvature). A second-order correction -- the least-norm step (same matrix)
+                # back onto the constraints at x + dx -- often restores it; without it the
+                # damping crawls along a curved constraint at 1/64 of a step per iteration.
+                trial = x + dx
+                dc = step_of(np.zeros_like(g), self.constraints(trial, B, c, scale, equations_hard))
+                m0 = max(_merit(self, x, B, c, scale, equations_hard), allowed)
+                if _merit(self, trial + dc, B, c, scale, equations_hard) <= m0:
+                    dx, lam = dx + dc, 1.0
             x = x + lam * dx
             step = np.abs(lam * self.unpack(dx)[0]).max()
             feas = max(np.abs(fc).max(initial=0.0), np.abs(fb).max(initial=0.0))
             if equations_hard:
                 feas = max(feas, np.abs(fs).max(initial=0.0))
             if lam == 1.0 and step < xtol and feas < rtol:
-                converged = True
-                break
+                # and still within tolerance after the step (one taken for the objective may
+                # have given some feasibility up within the damping's allowance)
+                if np.abs(self.constraints(x, B, c, scale, equations_hard)).max(initial=0.0) < rtol:
+                    converged = True
+                    break
         phi, phid, a = self.unpack(x)
         r = self.stage_residual(x)
         return Solution(phi, phid, a, np.linalg.norm(r, axis=2), iterations, converged)
@@ -489,18 +526,33 @@ class SolveFailed(RuntimeError):
     """The Newton step could not be computed (a singular or non-finite system)."""
 
 
-def _kkt(G: sp.spmatrix, g: np.ndarray, H: sp.spmatrix, hv: np.ndarray) -> np.ndarray:
-    """Solve min 1/2 dx' G dx + g' dx subject to H dx = -hv (sparse LU)."""
+def _kkt(G: sp.spmatrix, H: sp.spmatrix):
+    """Factor the optimality conditions once (sparse LU); the returned function gives the
+    step of min 1/2 dx' G dx + g' dx subject to H dx = -hv for any (g, hv)."""
     n, k = G.shape[0], H.shape[0]
-    if not (np.all(np.isfinite(hv)) and np.all(np.isfinite(g))):
-        raise SolveFailed("the equations are no longer finite")
+
+    def finite(g, hv):
+        if not (np.all(np.isfinite(hv)) and np.all(np.isfinite(g))):
+            raise SolveFailed("the equations are no longer finite")
+
     try:
         if k == n:  # the hard rows determine the step: plain Newton
-            return spla.splu(sp.csc_matrix(H)).solve(-hv)
-        K = sp.bmat([[G, H.T], [H, None]], format="csc")
-        return spla.splu(K).solve(np.concatenate([-g, -hv]))[:n]
+            lu = spla.splu(sp.csc_matrix(H))
+
+            def plain(g, hv):
+                finite(g, hv)
+                return lu.solve(-hv)
+
+            return plain
+        lu = spla.splu(sp.bmat([[G, H.T], [H, None]], format="csc"))
     except RuntimeError as exc:  # SuperLU: singular factor
         raise SolveFailed(str(exc)) from None
+
+    def step(g, hv):
+        finite(g, hv)
+        return lu.solve(np.concatenate([-g, -hv]))[:n]
+
+    return step
 
 
 class Windowed(Protocol):
@@ -577,6 +629,17 @@ def _initial_value(col: Collocation, phi_a, rate_a):
     return B, np.concatenate([phi_a, rate_a])
 
 
+def _acceleration_jump(tab: GaussTableau, a_prev: np.ndarray, a: np.ndarray) -> float:
+    """The largest jump of the acceleration polynomials at the nodes of a block, relative
+    to the block's largest acceleration: `a_prev` (s, m) is the interval before it, `a`
+    (n, s, m) its own."""
+    _, _, W_start = tab.at(0.0)
+    _, _, W_end = tab.at(1.0)
+    starts = np.einsum("j,njm->nm", W_start[0], a)
+    ends = np.einsum("j,njm->nm", W_end[0], np.concatenate([a_prev[None], a[:-1]]))
+    return float(np.abs(starts - ends).max() / max(float(np.abs(a).max()), 1e-300))
+
+
 def _extrapolate(t_new: np.ndarray, t0: float, phi, rate, acc):
     """phi, phi', phi'' continued from one node by its Taylor polynomial (constant phi'')."""
     d = (t_new - t0)[:, None]
@@ -647,6 +710,7 @@ def solve_horizon(
     k = 0  # the march has reached node k
     last_acc = np.zeros(m)
     since = 0
+    restart = st.restart  # intervals marched between windowed solves, adapted on the way
 
     def window_problem(k0: int, k1: int) -> Collocation:
         return Collocation(t[k0 : k1 + 1], m, p, equations.subset(slice(k0 * s, k1 * s)), s)
@@ -660,6 +724,7 @@ def solve_horizon(
         return col, sol
 
     moves: list[float] = []  # recent block moves per interval (Newton's correction of the guess)
+    jumps: list[float] = []  # recent relative jumps of phi'' at the nodes
 
     def march(k: int, n: int, acc_guess: np.ndarray) -> Solution:
         """An initial-value solve of n intervals from node k; halved where it fails."""
@@ -673,15 +738,21 @@ def solve_horizon(
             equations_hard=equations_hard,
             scale=scale,
             rtol=rtol,
-            max_iterations=8,
+            max_iterations=8 if k1 - k > 1 else 20,  # one interval cannot be halved: more Newton
         )
         move = float(np.abs(sol.phi[-1] - g_phi[-1]).max())
-        # a Newton that lands far from a guess that was good before has found another
-        # branch of the discrete equations (near a singular I): a shorter step decides
+        # A Newton that lands on another branch of the discrete equations (near a singular
+        # I they have several) shows it in the acceleration: phi'' of a smooth programme
+        # is continuous, the collocation polynomials meet to O(h^s) at the nodes; a branch
+        # jump breaks that by orders of magnitude. A shorter step from a closer guess decides.
+        a_prev = acc[k - 1] if k > 0 else sol.a[0]
+        jump = _acceleration_jump(col.tab, a_prev, sol.a)
         plausible = move <= max(1e-3, 20 * float(np.median(moves))) if moves else True
+        plausible = plausible and (jump <= max(1e-9, 50 * float(np.median(jumps))) if len(jumps) > 4 else True)
         if sol.converged and plausible or k1 - k == 1:
             moves.append(move / max(1, k1 - k))
-            del moves[:-50]
+            jumps.append(jump)
+            del moves[:-50], jumps[:-50]
             return sol
         half = march(k, (k1 - k) // 2, acc_guess)  # a shorter step from a closer guess
         km = k + (k1 - k) // 2
@@ -709,17 +780,26 @@ def solve_horizon(
         last_acc = sol.a[-1].mean(axis=0)
         since += k1 - k
         k = k1
-        if since >= st.restart and k < N:
+        if since >= restart and k < N:
             k0 = max(0, k - st.window)
             try:  # a guess for the final solve: the choice among exact solutions need not be converged
                 _, sol = windowed(k0, k, 16, 1e-6)
             except SolveFailed:
                 reached = good
                 break
-            if equations_hard and not sol.residual.max() <= 1e3 * rtol * scale:  # the march ran away
+            if (
+                equations_hard and not sol.residual.max() <= 1e-6 * scale
+            ):  # the march ran away (a guess need not converge)
                 reached = good
                 break
-            keep = max(k0 + 1, k - st.restart // 2)  # march on from inside the window, off its end
+            # where the window had to correct the march's end by much, the programme's modes
+            # grow fast here: march less between windows (and more again where they calm)
+            correction = float(np.abs(sol.phi[-1] - phi[k]).max())
+            if correction > 1e-7:
+                restart = max(4, restart // 2)
+            elif correction < 1e-9:
+                restart = min(st.restart, 2 * restart)
+            keep = max(k0 + 1, k - restart // 2)  # march on from inside the window, off its end
             good = keep
             phi[k0 : keep + 1], rate[k0 : keep + 1], acc[k0:keep] = (
                 sol.phi[: keep - k0 + 1],

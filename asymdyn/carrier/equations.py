@@ -133,7 +133,7 @@ def flywheel_frames(asm: CarrierSystem, phi: np.ndarray) -> tuple[np.ndarray, np
     Ls : ndarray (..., m, 6, 6)
         Its screw transform to E1.
     """
-    Cs = asm.fw_axis @ elementary(1, np.asarray(phi, dtype=float))
+    Cs = asm.fw_axis @ elementary(1, phi)  # float, or complex for complex-step derivatives
     return Cs, screw_transform(asm.fw_origin, Cs)
 
 

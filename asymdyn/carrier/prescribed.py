@@ -81,7 +81,9 @@ class PrescribedMotion:
         rho, I_cols : ndarray (n, m, 6)
         """
         asm = self.asm
-        phi, phid, phidd = (np.asarray(x, dtype=float) for x in (phi, phid, phidd))
+        # float, or complex for the complex-step derivatives of linearised()
+        phi, phid, phidd = (np.asarray(x) for x in (phi, phid, phidd))
+        phi, phid, phidd = (x.astype(np.result_type(x, float)) for x in (phi, phid, phidd))
         _, Ls = flywheel_frames(asm, phi)  # (n, m, 6, 6)
         LsT = np.swapaxes(Ls, -1, -2)
         Th = asm.fw_theta  # (m, 6, 6)
@@ -128,26 +130,43 @@ class PrescribedMotion:
         """
         return self.R0 + self.terms(phi, phid, phidd)[0].sum(axis=-2)
 
-    def linearised(self, phi, phid, phidd, eps: float = 1e-6):
-        """R and its derivatives with respect to phi, phi' (central differences, all
-        flywheels at once) and phi'' (exact: I), each (n, 6, m).
+    def linearised(self, phi, phid, phidd):
+        """R and its derivatives with respect to phi, phi' (complex steps, all flywheels
+        at once) and phi'' (exact: I), each (n, 6, m).
+
+        The complex step ``Im R(phi + i h) / h`` has no subtraction, so the derivative is
+        exact to rounding whatever h: Newton near a singular I (cond 1e10 and more) needs
+        that -- central differences (error ~1e-10) stalled it there. Each flywheel's part
+        depends on its own angle only, so one evaluation gives all m columns.
 
         Parameters
         ----------
         phi, phid, phidd : ndarray (n, m)
-        eps : float
-            Relative step of the differences.
 
         Returns
         -------
         R : ndarray (n, 6)
         dR_dphi, dR_dphid, dR_dphidd : ndarray (n, 6, m)
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from asymdyn.carrier import assemble, carrier_from_dict
+        >>> c = carrier_from_dict({"carrier": {"mass": 10, "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
+        ...     "flywheels": [{"at": [0, 0, 0.1], "axis": [0, 0], "mass": 1, "cog": [0, 0.01, 0],
+        ...                    "inertia": [[0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]}]})
+        >>> pm = PrescribedMotion(assemble(c), np.zeros((1, 6)), np.zeros((1, 6)), np.zeros((1, 6)))
+        >>> x = (np.full((1, 1), 0.3), np.full((1, 1), 50.0), np.zeros((1, 1)))
+        >>> _, dp, _, _ = pm.linearised(*x)
+        >>> h = 1e-6
+        >>> fd = (pm.residual(x[0] + h, *x[1:]) - pm.residual(x[0] - h, *x[1:])) / (2 * h)
+        >>> bool(np.allclose(dp[0, :, 0], fd[0], rtol=1e-6, atol=1e-9))
+        True
         """
-        rho, Is = self.terms(phi, phid, phidd)
-        hp = eps * np.maximum(1.0, np.abs(phi))
-        hv = eps * np.maximum(1.0, np.abs(phid))
-        dp = (self.terms(phi + hp, phid, phidd)[0] - self.terms(phi - hp, phid, phidd)[0]) / (2 * hp[..., None])
-        dv = (self.terms(phi, phid + hv, phidd)[0] - self.terms(phi, phid - hv, phidd)[0]) / (2 * hv[..., None])
+        h = 1e-30
+        dp = self.terms(np.asarray(phi) + 1j * h, phid, phidd)[0].imag / h
+        dv = self.terms(phi, np.asarray(phid) + 1j * h, phidd)[0].imag / h
+        rho, Is = self.terms(phi, phid, phidd)  # last: self.drive stays the real one
         sw = lambda x: np.swapaxes(x, -1, -2)  # noqa: E731  (n, m, 6) -> (n, 6, m)
         return self.R0 + rho.sum(axis=-2), sw(dp), sw(dv), sw(Is)
 

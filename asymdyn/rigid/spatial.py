@@ -54,8 +54,9 @@ def screw_transform(origin, C) -> np.ndarray:
     >>> L @ np.array([1.0, 0, 0, 0, 0, 0])   # a unit force along x at y = 1: moment -1 about z
     array([ 1.,  0.,  0.,  0.,  0., -1.])
     """
-    C = np.asarray(C, dtype=float)
-    L = np.zeros(C.shape[:-2] + (6, 6))
+    C = np.asarray(C)
+    C = C.astype(np.result_type(C, float))  # float, or complex for complex-step derivatives
+    L = np.zeros(C.shape[:-2] + (6, 6), dtype=C.dtype)
     L[..., :3, :3] = C
     L[..., 3:, 3:] = C
     L[..., 3:, :3] = skew(origin) @ C
@@ -117,9 +118,10 @@ def cross(a, b) -> np.ndarray:
     >>> cross([1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
     array([0., 0., 1.])
     """
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    a, b = np.asarray(a), np.asarray(b)
+    dtype = np.result_type(a, b, float)  # float, or complex for complex-step derivatives
     shape = np.broadcast_shapes(a.shape, b.shape)
-    out = np.empty(shape)
+    out = np.empty(shape, dtype=dtype)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]

@@ -140,6 +140,23 @@ def test_six_flywheels_recover_the_programme_pinocchio_made(kind, T):
     assert r.forward_error_position_m < 1e-9 and r.forward_error_angles_rad < 1e-9
 
 
+@pytest.mark.slow
+def test_six_harmonic_flywheels_over_a_whole_second():
+    """Harmonic spins (2-5 rad at 3-8 Hz: the rates pass through zero) over 1 s, the
+    case that lost the solution at 0.3 s: the march met branch jumps of the discrete
+    equations near singular I (caught by the acceleration's continuity) and fast growth
+    between windowed solves (the restart interval now adapts). Measured: phi within
+    6e-10 rad, the forward re-run within 3e-9 m over the second."""
+    s = carrier(6, "harmonic")
+    ref = PinocchioMotion(s, 1.0)
+    r = programmed_rotation(neutral(s), Motion(duration=1.0, dt=1e-3), functions=ref.functions())
+    true = Programme(s)(r.t)
+    assert r.solved and r.t[-1] == pytest.approx(1.0), r.describe()
+    np.testing.assert_allclose(r.phi, true[0], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(r.phi_rate, true[1], rtol=0, atol=1e-4)
+    assert r.forward_error_position_m < 1e-8 and r.forward_error_angles_rad < 1e-8
+
+
 def test_fewer_flywheels_least_squares_recovers_a_reachable_motion():
     """Three flywheels cannot make every motion, but the one they made is reachable: the
     least-squares programme has (almost) no residual and is the one that made it."""
