@@ -259,6 +259,24 @@ class InverseSolution:
     prescribed: np.ndarray | None = None
     horizon_s: float | None = None  # the duration asked for (t[-1] is as far as the solve got)
 
+    def unreachable_motion(self) -> dict | None:
+        """The part of the prescribed motion the programme does not produce: the largest
+        deviation of its forward run from the prescription, per axis (for least squares,
+        what fewer flywheels cannot do; for an exact programme, the numerical error).
+
+        Returns
+        -------
+        dict or None
+            ``{"position_m": [x, y, z], "angles_rad": [a1, a2, a3]}``; None when not verified.
+        """
+        if self.forward is None or self.prescribed is None:
+            return None
+        ds = self.forward.dataset
+        return {
+            "position_m": np.abs(ds.position.values - self.prescribed[:, :3]).max(axis=0).tolist(),
+            "angles_rad": np.abs(ds.angles.values - self.prescribed[:, 3:]).max(axis=0).tolist(),
+        }
+
     @property
     def relative_residual(self) -> np.ndarray:
         """|R| / max |P| at every sample."""
@@ -296,6 +314,13 @@ class InverseSolution:
             lines.append(
                 f"det I changes sign at t = {[round(x, 6) for x in doc['singular_times'][:5]]} s (passed through)"
             )
+        if self.kind == "least-squares" and doc["unreachable_motion"] is not None:
+            u = doc["unreachable_motion"]
+            lines.append(
+                f"unreachable part of the motion (forward run against the prescription): position up to "
+                f"{[float(f'{x:.3g}') for x in u['position_m']]} m, angles up to "
+                f"{[float(f'{x:.3g}') for x in u['angles_rad']]} rad"
+            )
         if not self.solved:
             lines.append("NOT SOLVED: " + (doc["stopped_because"] or "the residual is above the tolerance"))
         return "\n".join(lines)
@@ -314,6 +339,11 @@ class InverseSolution:
             stop = (
                 f"the march diverged after t = {self.t[-1]:g} s of {self.horizon_s:g} s (an unstable mode of the "
                 "programme outgrew the windowed solves; a shorter --window may pass)"
+            )
+        elif self.kind == "least-squares" and self.stage_residual > self.rtol:
+            stop = (
+                f"{self.phi.shape[1]} flywheels cannot make this motion: the least-squares residual is "
+                f"{self.stage_residual:.3g} of |P| (unreachable_motion gives what the programme leaves out)"
             )
         elif not self.converged:
             stop = f"the collocation did not converge in {self.iterations} Newton iterations"
@@ -338,6 +368,7 @@ class InverseSolution:
             "max_acceleration_rad_s2": np.abs(self.phi_acc).max(axis=0).tolist(),
             "forward_error_position_m": self.forward_error_position_m,
             "forward_error_angles_rad": self.forward_error_angles_rad,
+            "unreachable_motion": self.unreachable_motion(),
             "motion_derivative_error": self.motion_derivative_error,
             "solved_until_s": float(self.t[-1]),
             "stopped_because": stop,

@@ -166,6 +166,32 @@ def test_fewer_flywheels_least_squares_recovers_a_reachable_motion():
     assert r.kind == "least-squares"
     np.testing.assert_allclose(r.phi, Programme(s)(r.t)[0], rtol=0, atol=1e-6)
     assert r.forward_error_position_m < 1e-9
+    assert max(r.unreachable_motion()["position_m"]) < 1e-9  # nothing of it out of reach
+
+
+def test_an_unreachable_motion_is_reported_as_what_the_programme_leaves_out():
+    """The same three flywheels asked for the motion with a 1 mm heave at 10 Hz added: no
+    programme makes that, the least-squares one leaves a residual and exit 3, and the
+    unreachable part is the forward run's deviation -- of the order of the heave added."""
+    s = carrier(3, "constant", seed=7)
+    ref = PinocchioMotion(s, 0.1)
+    q, qd, qdd = ref.functions()
+    w = 2 * np.pi * 10.0
+
+    def add(f, k):
+        def g(t):
+            out = np.array(f(t), dtype=float)
+            out[..., 2] += 1e-3 * w**k * np.sin(w * np.asarray(t) + k * np.pi / 2)
+            return out
+
+        return g
+
+    r = programmed_rotation(neutral(s), Motion(duration=0.1, dt=1e-3), functions=(add(q, 0), add(qd, 1), add(qdd, 2)))
+    assert r.kind == "least-squares" and not r.solved
+    assert "cannot make this motion" in r.to_dict()["stopped_because"]
+    u = r.unreachable_motion()
+    assert 1e-4 < u["position_m"][2] < 1e-2  # of the order of the 1 mm added
+    assert "unreachable part of the motion" in r.describe()
 
 
 def test_more_flywheels_least_effort_reproduces_the_motion_with_less_effort():
