@@ -44,12 +44,22 @@ def _vehicle(spec: str):
     return _resolve(spec, "VEHICLE", presets.preset_names, presets.preset, load_vehicle)
 
 
-def _scenario(spec: str):
-    """A scenario file, or the name of a built-in scenario."""
+def _scenario(spec: str, vehicle=None):
+    """A scenario file, or the name of a built-in scenario -- whose output points, the
+    coach's, are moved onto `vehicle`'s body where they miss it (said on stderr)."""
     from asymdyn.vehicle import scenarios
     from asymdyn.vehicle.excitation import load_scenario
 
-    return _resolve(spec, "SCENARIO", scenarios.scenario_names, scenarios.builtin_scenario, load_scenario)
+    sc = _resolve(spec, "SCENARIO", scenarios.scenario_names, scenarios.builtin_scenario, load_scenario)
+    if vehicle is not None and not Path(spec).exists():
+        fitted = scenarios.fitted_to(sc, vehicle)
+        if fitted is not sc:
+            where = ", ".join(f"{p.body}@{p.at[0]:g},{p.at[1]:g}" for p in fitted.output.points)
+            err.print(
+                f"the built-in scenario's output points are the coach's; on {vehicle.name}: {where}", markup=False
+            )
+        sc = fitted
+    return sc
 
 
 def _draw(path, draw) -> None:
@@ -732,7 +742,7 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, n
     from asymdyn.vehicle.response import simulate
 
     v = _vehicle(vehicle)
-    sc = _scenario(scenario)
+    sc = _scenario(scenario, v)
     outputs = "all" if out_file else FIGURE_OUTPUTS if plot else None  # the file has every history
     with err.status("simulating ..."):
         r = simulate(
@@ -970,7 +980,7 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static
     from asymdyn.run import main_job, report_context
 
     v = _vehicle(vehicle)
-    sc = _scenario(scenario)
+    sc = _scenario(scenario, v)
     with err.status("modes, response, permissible asymmetry (batched variants) ..."):
         job = main_job(v, sc, limit, reference=reference, unsprung=not no_unsprung)
     system, m, st, r = job.system, job.modes, job.static, job.response

@@ -102,6 +102,22 @@ def test_simulate_reports_comfort_at_points(capsys):
         assert 0 < c["a_wb_m_s2"] < c["a_rms_m_s2"] * 1.1 and c["sperling_wz"] > 0
 
 
+def test_a_builtin_scenario_fits_its_points_to_another_vehicle(capsys, tmp_path):
+    """bump-left's output points are the coach's carbody corners; on the road vehicle they
+    become its own body's corners (said on stderr) instead of a refusal; a scenario file
+    with points off the body is still refused."""
+    out, err = run_cli(["simulate", "road-2axle", "bump-left", "--json"], capsys)
+    doc = json.loads(out)
+    assert "output points are the coach's" in err and len(doc["comfort"]) == 3
+    assert [c["point"] for c in doc["comfort"]] == ["body@1.35,0.55", "body@0,0", "body@-1.35,-0.55"]
+    from asymdyn.vehicle.scenarios import scenario_text
+
+    (tmp_path / "mine.toml").write_text(scenario_text("bump-left"))
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "road-2axle", str(tmp_path / "mine.toml"), "--json"])
+    assert exc.value.code == 2 and "output.points[0].at" in capsys.readouterr().err
+
+
 def test_laplace_command_prints_the_partial_fraction_table(capsys):
     out, _ = run_cli(["laplace", "paper-9dof"], capsys)
     assert "multiplicity" in out and "L_ji,k" in out and "73.5998114761" in out

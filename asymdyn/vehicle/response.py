@@ -273,13 +273,53 @@ def simulate(
     return Response(system, scenario, ds, assessment, comfort)
 
 
-def _check_on_body(vehicle, i: int, body: str, at) -> None:
-    """An output point must lie on its body's plate (within its springs' extent, padded)."""
+def body_extent(vehicle, body: str) -> tuple[np.ndarray, np.ndarray]:
+    """The (X, Y) box of a body's plate: its springs', dampers' and CoG's extent.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    body : str
+
+    Returns
+    -------
+    lo, hi : ndarray (2,)
+
+    Examples
+    --------
+    >>> import asymdyn
+    >>> lo, hi = body_extent(asymdyn.preset("paper-9dof"), "body")
+    >>> hi.tolist()
+    [9.5, 1.0]
+    """
     b = vehicle.body(body)
     pts = np.array([l.at for l in (*vehicle.springs, *vehicle.dampers) if body in (l.upper, l.lower)] + [b.cog])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def point_on_body(vehicle, body: str, at) -> bool:
+    """Whether a point lies on its body's plate (within :func:`body_extent`, padded by a
+    quarter of it, at least 1 m).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    body : str
+    at : (X, Y)
+
+    Returns
+    -------
+    bool
+    """
+    lo, hi = body_extent(vehicle, body)
     pad = np.maximum(0.25 * (hi - lo), 1.0)
-    if np.any(np.asarray(at) < lo - pad) or np.any(np.asarray(at) > hi + pad):
+    return not (np.any(np.asarray(at) < lo - pad) or np.any(np.asarray(at) > hi + pad))
+
+
+def _check_on_body(vehicle, i: int, body: str, at) -> None:
+    """An output point must lie on its body's plate (within its springs' extent, padded)."""
+    if not point_on_body(vehicle, body, at):
+        lo, hi = body_extent(vehicle, body)
         raise InputError(
             f"output.points[{i}].at",
             f"{list(at)} lies outside body {body!r} (its springs span x {lo[0]:g}..{hi[0]:g}, y {lo[1]:g}..{hi[1]:g} m)",
