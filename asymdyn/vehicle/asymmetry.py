@@ -29,7 +29,7 @@ from asymdyn.errors import InputError
 from asymdyn.validation import check_memory
 from asymdyn.vehicle.batch import Topology, wheel_load_extremes
 from asymdyn.vehicle.criteria import Criterion, Unloading, is_safe
-from asymdyn.vehicle.excitation import Scenario, support_accelerations, support_inputs, with_extent
+from asymdyn.vehicle.excitation import Scenario, right_like, support_accelerations, support_inputs, with_extent
 from asymdyn.vehicle.model import GROUND, Vehicle
 from asymdyn.vehicle.profiles import Flat
 
@@ -144,20 +144,40 @@ class ParameterSpace:
         return out
 
     def scenario_for(self, paths, row) -> Scenario:
-        """The scenario of one variant (only the scenario paths of `row` matter)."""
+        """The scenario of one variant (only the scenario paths of `row` matter).
+
+        A file with no right profile has the right "the same as the left" (SPEC): a
+        variant of the left changes the right with it, unless the right is varied itself.
+        ``excitation.lr_ratio`` scales the variant's own left.
+
+        Parameters
+        ----------
+        paths : sequence of str
+        row : sequence of float
+            One variant's values of `paths`.
+
+        Returns
+        -------
+        Scenario
+        """
         sc = self.scenario
         upd: dict = {}
+        ratio = None
         for path, value in zip(paths, row):
             if path == "speed":
                 upd["speed"] = float(value)
             elif path == "excitation.lr_ratio":
-                left = sc.left
-                key = "height" if getattr(left, "height", None) is not None else "amplitude"
-                upd["right"] = left.model_copy(update={key: getattr(left, key) * float(value)})
+                ratio = float(value)
             elif path in self.scenario_paths:
                 side, name = path.split(".")
                 prof = upd.get(side, getattr(sc, side))
                 upd[side] = prof.model_copy(update={name: float(value)})
+        if "left" in upd and "right" not in upd and sc.right_follows_left:
+            upd["right"] = right_like(upd["left"])
+        if ratio is not None:
+            left = upd.get("left", sc.left)
+            key = "height" if getattr(left, "height", None) is not None else "amplitude"
+            upd["right"] = left.model_copy(update={key: getattr(left, key) * ratio})
         return sc.model_copy(update=upd) if upd else sc
 
     def invalid(self, vvals: np.ndarray, paths, values: np.ndarray) -> list[str]:

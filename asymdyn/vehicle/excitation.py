@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from pydantic import ValidationError, model_validator
+from pydantic import PrivateAttr, ValidationError, model_validator
 
 from asymdyn.defaults import RUN_OUT_M
 from asymdyn.errors import InputError
@@ -34,6 +34,21 @@ class Output(Frozen):
     points: tuple[Point, ...] = ()
 
 
+def right_like(left):
+    """The right profile of a scenario that gives only the left: the same profile -- for
+    a random one, the other rail or wheel track of the same random surface.
+
+    Parameters
+    ----------
+    left : Profile
+
+    Returns
+    -------
+    Profile
+    """
+    return left.model_copy(update={"side": "right"}) if left.random else left
+
+
 class Scenario(Frozen):
     """Speed, duration, output step, left and right profiles, extra output points.
 
@@ -52,14 +67,20 @@ class Scenario(Frozen):
     right: Profile | None = None
     output: Output = Output()
 
+    _right_follows_left: bool = PrivateAttr(False)
+
     @model_validator(mode="after")
     def _right(self):
         if self.right is None:
-            right = self.left
-            if self.left.random:  # the other rail or wheel track of the same random surface
-                right = self.left.model_copy(update={"side": "right"})
-            object.__setattr__(self, "right", right)
+            object.__setattr__(self, "right", right_like(self.left))
+            self._right_follows_left = True
         return self
+
+    @property
+    def right_follows_left(self) -> bool:
+        """True when the file gave no right profile: the right is "the same as the left"
+        (SPEC), so a variant that changes the left changes the right with it."""
+        return self._right_follows_left
 
     def describe(self) -> str:
         """Left and right shapes and the speed, in words.

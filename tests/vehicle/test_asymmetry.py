@@ -78,3 +78,25 @@ def test_map_marks_the_unsafe_corner(space):
     )
     assert m.worst_ratio.shape == (5, 5)
     assert m.worst_ratio[0].max() < m.worst_ratio[-1].min()  # a higher bump unloads more, whatever the offset
+
+
+def test_an_omitted_right_profile_follows_the_left_in_a_search():
+    """SPEC: an omitted [right] is "the same as left" -- so varying left.height varies both
+    rails (the worst dQ/Q0 equals that of a file giving the same bump under both); a
+    file that gives its right keeps it; excitation.lr_ratio scales the variant's own left."""
+    bump = {"shape": "cosine-bump", "start": 20.0, "length": 3.0, "height": 0.01}
+    v = preset("paper-9dof-asymmetric")
+    omitted = ParameterSpace(v, scenario_from_dict({"speed": "120 km/h", "left": bump}))
+    assert omitted.scenario.right_follows_left
+    sc = omitted.scenario_for(["left.height"], [0.03])
+    assert sc.left.height == sc.right.height == 0.03
+    both = {**bump, "height": 0.03}
+    given = ParameterSpace(v, scenario_from_dict({"speed": "120 km/h", "left": both, "right": both}))
+    a = evaluate(omitted, ["left.height"], np.array([[0.03]]))
+    b = evaluate(given, ["left.height"], np.array([[0.03]]))
+    assert a.worst_ratio[0] == pytest.approx(b.worst_ratio[0], rel=1e-12)
+    explicit = ParameterSpace(v, scenario_from_dict({"speed": "120 km/h", "left": bump, "right": bump}))
+    assert not explicit.scenario.right_follows_left
+    assert explicit.scenario_for(["left.height"], [0.03]).right.height == 0.01
+    sc = omitted.scenario_for(["left.height", "excitation.lr_ratio"], [0.02, 0.5])
+    assert (sc.left.height, sc.right.height) == (0.02, 0.01)
