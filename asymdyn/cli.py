@@ -5,6 +5,7 @@ Exit status: 0 done, 2 bad input (one message on stderr, no traceback), 1 a bug.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
@@ -616,9 +617,15 @@ def carrier_inverse_cmd(
     system = carrier.load_carrier(carrier_file)
     motion = carrier.load_motion(motion_file)
     rates = _rates(initial_rates)
-    with err.status("solving I phi'' + J phi' = P(t) by collocation over the horizon, then checking it forward ..."):
+    with _fraction_progress("solving I phi'' + J phi' = P(t) over the horizon, then forward") as progress:
         sol = carrier.programmed_rotation(
-            system, motion, rtol=rtol, initial_rates=rates, max_iterations=max_iterations, window=window
+            system,
+            motion,
+            rtol=rtol,
+            initial_rates=rates,
+            max_iterations=max_iterations,
+            window=window,
+            progress=progress,
         )
     if out_file:
         sol.to_netcdf(out_file)
@@ -678,8 +685,8 @@ def carrier_run_cmd(carrier_file, motion_file, report_dir, duration, dt, initial
     system = carrier.load_carrier(carrier_file)
     motion = carrier.load_motion(motion_file) if motion_file else None
     rates = _rates(initial_rates)
-    with err.status("forward motion" + (", then the inverse problem and its forward check ..." if motion else " ...")):
-        job = carrier_job(system, motion, duration, dt, rtol=rtol, initial_rates=rates)
+    with _fraction_progress("forward motion" + (", the inverse and its check" if motion else "")) as progress:
+        job = carrier_job(system, motion, duration, dt, rtol=rtol, initial_rates=rates, progress=progress)
     out.rule(f"asymdyn carrier run: {Path(carrier_file).name}")
     doc = job.summary()
     out.print(
@@ -697,6 +704,23 @@ def carrier_run_cmd(carrier_file, motion_file, report_dir, duration, dt, initial
     if not job.solved:
         d = doc["inverse"]
         raise NotSolved(f"{d['stopped_because']} (worst at t = {d['worst_residual_at_s']:.6g} s)")
+
+
+@contextlib.contextmanager
+def _fraction_progress(label: str):
+    """A bar on stderr for work that reports the fraction done; yields its callback."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn(label),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        task = bar.add_task(label, total=1.0)
+        yield lambda fraction: bar.update(task, completed=float(fraction))
 
 
 def _rates(text: str | None) -> list[float] | None:

@@ -77,6 +77,7 @@ def carrier_job(
     dt: float | None = None,
     rtol: float = 1e-8,
     initial_rates=None,
+    progress=None,
 ) -> CarrierJob:
     """Run the carrier's study.
 
@@ -91,6 +92,7 @@ def carrier_job(
         Tolerance of the inverse's relative residual.
     initial_rates : array_like, optional
         phi'(0) for the inverse (default: the file's programmes at t = 0).
+    progress : callable (fraction done), optional
 
     Returns
     -------
@@ -111,5 +113,7 @@ def carrier_job(
     forward = simulate(carrier, T, h)
     inverse = None
     if motion is not None:
-        inverse = programmed_rotation(carrier, motion, rtol=rtol, initial_rates=initial_rates)
+        inverse = programmed_rotation(carrier, motion, rtol=rtol, initial_rates=initial_rates, progress=progress)
+    if progress:
+        progress(1.0)
     return CarrierJob(carrier, eq, forward, motion, inverse)
