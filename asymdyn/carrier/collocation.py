@@ -37,6 +37,15 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import Polynomial
 from numpy.polynomial.legendre import leggauss
 
+#: RMS of the scaled constraints a Newton step may reach while it improves the objective
+#: (Newton restores feasibility quadratically from there; 0 would cut such steps to 1/64).
+STEP_ALLOWANCE = 1e-7
+#: A windowed solve is a guess: only a relative residual above this means the march ran away.
+RUNAWAY = 1e-6
+#: A window's correction of the march's end (rad) above which the march is shortened, and
+#: below which it is lengthened again.
+CORRECTION_LARGE, CORRECTION_SMALL = 1e-7, 1e-9
+
 
 class StageEquations(Protocol):
     """The equations at the stage points, in order (interval-major, N s of them)."""
@@ -470,7 +479,7 @@ class Collocation:
                 G, g = G + S.T @ S, g + S.T @ (S @ x - d)
             step_of = _kkt(G, H)
             dx = step_of(g, hv)
-            allowed = max(rtol, 1e-7) ** 2 * (len(hv) + len(fs))
+            allowed = max(rtol, STEP_ALLOWANCE) ** 2 * (len(hv) + len(fs))
             lam = _damping(self, x, dx, B, c, scale, equations_hard, allowed)
             if lam < 1.0:
                 # The full step breaks the constraints more than the linearisation says (their
@@ -582,8 +591,10 @@ class HorizonSettings:
     block : int
         Intervals per marching step (an initial-value solve from the step's start).
     restart : int
-        Intervals marched between two windowed solves; with the programme's largest
-        unstable rate lambda, marching amplifies errors by ~exp(lambda * restart * h).
+        Intervals marched between two windowed solves, at most: halved (down to 4)
+        where a window corrects the march's end by more than ``CORRECTION_LARGE``,
+        doubled back where by less than ``CORRECTION_SMALL``; with the programme's
+        largest unstable rate lambda, marching amplifies errors by ~exp(lambda * restart * h).
     window : int
         Intervals of a windowed solve (it ends where marching reached).
     rate_weight, effort : float
@@ -788,16 +799,16 @@ def solve_horizon(
                 reached = good
                 break
             if (
-                equations_hard and not sol.residual.max() <= 1e-6 * scale
+                equations_hard and not sol.residual.max() <= RUNAWAY * scale
             ):  # the march ran away (a guess need not converge)
                 reached = good
                 break
             # where the window had to correct the march's end by much, the programme's modes
             # grow fast here: march less between windows (and more again where they calm)
             correction = float(np.abs(sol.phi[-1] - phi[k]).max())
-            if correction > 1e-7:
+            if correction > CORRECTION_LARGE:
                 restart = max(4, restart // 2)
-            elif correction < 1e-9:
+            elif correction < CORRECTION_SMALL:
                 restart = min(st.restart, 2 * restart)
             keep = max(k0 + 1, k - restart // 2)  # march on from inside the window, off its end
             good = keep

@@ -101,7 +101,7 @@ def mode_animation(modes, system, i: int, frames: int = MODE_FRAMES):
         return scale * displacement(system, shape, b, pts)
 
     ring_dz = {n: lift(n, r) for n, r in rings.items()}
-    springs = [s for s in vehicle.springs]
+    springs = list(vehicle.springs)
     top_dz = np.array([lift(s.upper, np.array([s.at]))[0] for s in springs])
     bottom_dz = np.array([0.0 if s.lower == GROUND else lift(s.lower, np.array([s.at]))[0] for s in springs])
     base_top = np.array([level[s.upper] for s in springs], dtype=float)
