@@ -11,14 +11,14 @@ command line. See ``asymdyn --help``.
 from asymdyn import carrier
 from asymdyn.carrier import Carrier, CarrierSystem, carrier_from_dict, load_carrier
 from asymdyn.errors import InputError
+from asymdyn.vehicle.analysis.modal import frequency_sensitivities, modes, uncoupled_groups
+from asymdyn.vehicle.analysis.response import simulate
+from asymdyn.vehicle.analysis.static import static_state
 from asymdyn.vehicle.assemble import System, assemble
-from asymdyn.vehicle.excitation import Scenario, load_scenario, scenario_from_dict
 from asymdyn.vehicle.files import load_vehicle, vehicle_from_dict, write_vehicle
-from asymdyn.vehicle.modal import frequency_sensitivities, modes, uncoupled_groups
 from asymdyn.vehicle.model import Vehicle
 from asymdyn.vehicle.presets import preset, preset_names
-from asymdyn.vehicle.response import simulate
-from asymdyn.vehicle.static import static_state
+from asymdyn.vehicle.track.scenario import Scenario, load_scenario, scenario_from_dict
 
 __all__ = [
     # job A: vehicles

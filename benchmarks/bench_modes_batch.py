@@ -15,9 +15,9 @@ import numpy as np
 import scipy.linalg
 
 from asymdyn import preset
+from asymdyn.vehicle.analysis.modal import eigh_generalized, natural_frequencies_batch
 from asymdyn.vehicle.assemble import assemble_batch
 from asymdyn.vehicle.lagrange import derive
-from asymdyn.vehicle.modal import eigh_generalized, natural_frequencies_batch
 from asymdyn.vehicle.parameters import Layout, Parameters
 
 

@@ -14,10 +14,10 @@ import time
 import numpy as np
 
 from asymdyn import preset
-from asymdyn.vehicle.asymmetry import ParameterSpace, evaluate, permissible_range
-from asymdyn.vehicle.criteria import RandomUnloading
-from asymdyn.vehicle.excitation import scenario_from_dict
-from asymdyn.vehicle.random_track import monte_carlo
+from asymdyn.vehicle.safety.criteria import RandomUnloading
+from asymdyn.vehicle.search.asymmetry import ParameterSpace, evaluate, permissible_range
+from asymdyn.vehicle.search.monte_carlo import monte_carlo
+from asymdyn.vehicle.track.scenario import scenario_from_dict
 
 
 def main() -> None:

@@ -17,8 +17,9 @@ import scipy.signal
 from scipy.integrate import solve_ivp
 
 from asymdyn import assemble, preset
-from asymdyn.vehicle.excitation import scenario_from_dict, support_inputs, with_extent
-from asymdyn.vehicle.foh import foh_response
+from asymdyn.vehicle.analysis.foh import foh_response
+from asymdyn.vehicle.track.inputs import support_inputs
+from asymdyn.vehicle.track.scenario import scenario_from_dict, with_extent
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ import scipy.signal
 
 import asymdyn
 from asymdyn import assemble, preset
-from asymdyn.vehicle.excitation import scenario_from_dict
+from asymdyn.vehicle.track.scenario import scenario_from_dict
 
 
 def write_profiles(folder: Path, length: float) -> None:

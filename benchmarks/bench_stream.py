@@ -14,8 +14,8 @@ import resource
 import time
 
 from asymdyn import preset
-from asymdyn.vehicle.excitation import scenario_from_dict
-from asymdyn.vehicle.response import simulate
+from asymdyn.vehicle.analysis.response import simulate
+from asymdyn.vehicle.track.scenario import scenario_from_dict
 
 
 def main() -> None:

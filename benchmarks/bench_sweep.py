@@ -14,11 +14,12 @@ import numpy as np
 import scipy.signal
 
 from asymdyn import preset
-from asymdyn.sweep import run_sweep
-from asymdyn.vehicle.asymmetry import ParameterSpace, map_grid
-from asymdyn.vehicle.batch import Topology
-from asymdyn.vehicle.excitation import support_inputs, with_extent
-from asymdyn.vehicle.scenarios import builtin_scenario
+from asymdyn.vehicle.analysis.batch import Topology
+from asymdyn.vehicle.search.asymmetry import ParameterSpace, map_grid
+from asymdyn.vehicle.search.sweep import run_sweep
+from asymdyn.vehicle.track.inputs import support_inputs
+from asymdyn.vehicle.track.scenario import with_extent
+from asymdyn.vehicle.track.scenarios import builtin_scenario
 
 PATHS = ["bodies.body.cog.y", "secondary.lr_ratio"]
 
@@ -87,7 +88,7 @@ def main() -> None:
     t0 = time.perf_counter()
     mins = lsim_loop(space, values[:m], t, h, hd)
     t_lsim = (time.perf_counter() - t0) / m
-    from asymdyn.vehicle.batch import wheel_load_extremes
+    from asymdyn.vehicle.analysis.batch import wheel_load_extremes
 
     ex = wheel_load_extremes(top, space.vehicle_values(PATHS, values[:m]), h[None], hd[None], sc.dt)
     dyn = ex.min_load - ex.static_load

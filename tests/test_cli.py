@@ -110,7 +110,7 @@ def test_a_builtin_scenario_fits_its_points_to_another_vehicle(capsys, tmp_path)
     doc = json.loads(out)
     assert "output points are the coach's" in err and len(doc["comfort"]) == 3
     assert [c["point"] for c in doc["comfort"]] == ["body@1.35,0.55", "body@0,0", "body@-1.35,-0.55"]
-    from asymdyn.vehicle.scenarios import scenario_text
+    from asymdyn.vehicle.track.scenarios import scenario_text
 
     (tmp_path / "mine.toml").write_text(scenario_text("bump-left"))
     with pytest.raises(SystemExit) as exc:

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from asymdyn.report.figures import save_figure  # noqa: E402
+from asymdyn.report.figures import save_figure
 
 
 def plot_range(result, path) -> Path:

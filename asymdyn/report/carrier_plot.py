@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from asymdyn.report.figures import save_figure  # noqa: E402
+from asymdyn.report.figures import save_figure
 
 
 def plot_carrier(ds, path, prescribed=None, title: str = ""):

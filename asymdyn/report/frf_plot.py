@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from asymdyn.report.figures import save_figure  # noqa: E402
-from asymdyn.vehicle.frequency import ProfileFRF  # noqa: E402
+from asymdyn.report.figures import save_figure
+from asymdyn.vehicle.analysis.frequency import ProfileFRF
 
 
 def plot_frf(result: ProfileFRF, path: str | Path, title: str = "") -> Path:
@@ -17,7 +17,7 @@ def plot_frf(result: ProfileFRF, path: str | Path, title: str = "") -> Path:
     Parameters
     ----------
     result : ProfileFRF
-        From :func:`asymdyn.vehicle.frequency.profile_response`.
+        From :func:`asymdyn.vehicle.analysis.frequency.profile_response`.
     path : path-like
         PNG file.
     title : str
@@ -26,8 +26,13 @@ def plot_frf(result: ProfileFRF, path: str | Path, title: str = "") -> Path:
     -------
     Path
     """
-    f_hz, H, names, units, natural_hz = (result.frequencies_hz, result.H, result.outputs, result.units,
-                                         result.natural_frequencies_hz)
+    f_hz, H, names, units, natural_hz = (
+        result.frequencies_hz,
+        result.H,
+        result.outputs,
+        result.units,
+        result.natural_frequencies_hz,
+    )
     n_out = H.shape[1]
     fig, axes = plt.subplots(n_out, 1, figsize=(9, 2.6 * n_out), sharex=True, squeeze=False)
     for i, ax in enumerate(axes[:, 0]):

@@ -55,9 +55,7 @@ def figure_div(fig, div_id: str) -> str:
     """
     import plotly.io as pio
 
-    return pio.to_html(
-        fig, full_html=False, include_plotlyjs=False, div_id=div_id, config=CONFIG, auto_play=False
-    )
+    return pio.to_html(fig, full_html=False, include_plotlyjs=False, div_id=div_id, config=CONFIG, auto_play=False)
 
 
 def mode_animation(modes, system, i: int, frames: int = MODE_FRAMES):
@@ -216,7 +214,7 @@ def wheel_loads_figure(response):
     Examples
     --------
     >>> import asymdyn
-    >>> from asymdyn.vehicle.scenarios import builtin_scenario
+    >>> from asymdyn.vehicle.track.scenarios import builtin_scenario
     >>> r = asymdyn.simulate(asymdyn.preset("paper-9dof"), builtin_scenario())
     >>> fig = wheel_loads_figure(r)
     >>> [b.label for b in fig.layout.updatemenus[0].buttons]
@@ -279,7 +277,10 @@ def wheel_loads_figure(response):
                     {
                         "label": "against track position",
                         "method": "update",
-                        "args": [{"x": [s[:, j] for j in range(len(wheels))]}, {"xaxis.title.text": "track position s (m)"}],
+                        "args": [
+                            {"x": [s[:, j] for j in range(len(wheels))]},
+                            {"xaxis.title.text": "track position s (m)"},
+                        ],
                     },
                 ],
             }
@@ -300,9 +301,8 @@ def ranges_figure(results):
     -------
     plotly.graph_objects.Figure
     """
-    from plotly.subplots import make_subplots
-
     import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
 
     n = len(results)
     cols = 3
@@ -421,9 +421,8 @@ def carrier_motion_figure(ds, prescribed=None, title: str = "carrier motion"):
     -------
     plotly.graph_objects.Figure
     """
-    from plotly.subplots import make_subplots
-
     import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
 
     t = ds.time.values
     mounts = ds.sizes.get("mount", 0)
@@ -467,7 +466,10 @@ def carrier_motion_figure(ds, prescribed=None, title: str = "carrier motion"):
         fig.update_yaxes(title={"text": lab, "font": {"size": 10}}, row=r, col=1)
     fig.update_xaxes(title={"text": "time (s)"}, row=rows, col=1)
     fig.update_layout(
-        title={"text": title, "font": {"size": 13}}, height=250 * rows, hovermode="x unified", legend={"font": {"size": 9}}
+        title={"text": title, "font": {"size": 13}},
+        height=250 * rows,
+        hovermode="x unified",
+        legend={"font": {"size": 9}},
     )
     return fig
 
@@ -485,9 +487,8 @@ def programme_figure(solution):
     -------
     plotly.graph_objects.Figure
     """
-    from plotly.subplots import make_subplots
-
     import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
 
     t = solution.t
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.05)
@@ -507,9 +508,7 @@ def programme_figure(solution):
                 col=1,
             )
     rel = np.maximum(solution.relative_residual, 1e-300)
-    fig.add_trace(
-        go.Scatter(x=t, y=rel, name="relative residual", mode="lines", line={"color": "black"}), row=3, col=1
-    )
+    fig.add_trace(go.Scatter(x=t, y=rel, name="relative residual", mode="lines", line={"color": "black"}), row=3, col=1)
     fig.add_hline(y=solution.rtol, line={"color": "red", "dash": "dash"}, row=3, col=1)
     for ts in solution.singular_times[:200]:
         fig.add_vline(x=float(ts), line={"color": "orange", "width": 0.5}, row=3, col=1)

@@ -1,6 +1,6 @@
 """Mode-shape pictures: each mode drawn as the deformed plates and springs.
 
-Plotting only draws results (:class:`asymdyn.vehicle.modal.Modes`); it computes
+Plotting only draws results (:class:`asymdyn.vehicle.analysis.modal.Modes`); it computes
 nothing but the picture's geometry.
 """
 
@@ -9,15 +9,14 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from asymdyn.report.figures import save_figure  # noqa: E402
-
-from asymdyn.report.geometry import displacement, levels, outline  # noqa: E402
-from asymdyn.vehicle.assemble import System  # noqa: E402
-from asymdyn.vehicle.modal import Modes  # noqa: E402
-from asymdyn.vehicle.model import GROUND  # noqa: E402
+from asymdyn.report.figures import save_figure
+from asymdyn.report.geometry import displacement, levels, outline
+from asymdyn.vehicle.analysis.modal import Modes
+from asymdyn.vehicle.assemble import System
+from asymdyn.vehicle.model import GROUND
 
 
 def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3) -> Path:
@@ -61,7 +60,9 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
             ax.plot(ring[:, 0], ring[:, 1], np.full(len(ring), base), color="0.75", lw=0.8, ls="--")
             dz = base + scale * displacement(system, shape, b, ring)
             ax.plot(ring[:, 0], ring[:, 1], dz, color=colors[bi % len(colors)], lw=1.8, label=b.readable)
-            z[b.name] = lambda p, b=b, base=base: base + scale * displacement(system, shape, b, np.atleast_2d(p))[0]
+            z[b.name] = lambda p, b=b, base=base, scale=scale, shape=shape: (
+                base + scale * displacement(system, shape, b, np.atleast_2d(p))[0]
+            )
         for link in vehicle.springs:
             top = z[link.upper](link.at)
             bottom = 0.0 if link.lower == GROUND else z[link.lower](link.at)

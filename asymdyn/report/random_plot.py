@@ -7,7 +7,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 
 from asymdyn.report.figures import save_figure
-from asymdyn.vehicle.random_track import RandomTrackStatistics
+from asymdyn.vehicle.analysis.spectral import RandomTrackStatistics
 
 
 def plot_random(stats: RandomTrackStatistics, path: str | Path) -> Path:

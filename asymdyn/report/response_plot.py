@@ -1,14 +1,14 @@
 """Response pictures: profiles under each side, wheel loads with Q0 and the limit, body
-accelerations. Draws a :class:`asymdyn.vehicle.response.Response`, computes nothing."""
+accelerations. Draws a :class:`asymdyn.vehicle.analysis.response.Response`, computes nothing."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from asymdyn.report.figures import save_figure  # noqa: E402
+from asymdyn.report.figures import save_figure
 
 
 def plot_response(response, path: str | Path) -> Path:
@@ -40,16 +40,16 @@ def plot_response(response, path: str | Path) -> Path:
     ax = axes[1]
     t = ds.time.values
     for j, name in enumerate(ds.wheel.values):
-        line, = ax.plot(t, ds.wheel_load.values[:, j] / 1e3, lw=1, label=str(name))
+        (line,) = ax.plot(t, ds.wheel_load.values[:, j] / 1e3, lw=1, label=str(name))
         Q0 = float(ds.static_wheel_load.values[j])
         ax.axhline(Q0 / 1e3, color=line.get_color(), lw=0.5, ls=":")
     Qmin = min(w.static_load_n for w in a.wheels)
-    ax.axhline((1 - a.limit) * Qmin / 1e3, color="red", lw=1.2, ls="--",
-               label=f"dQ/Q0 = {a.limit:g} (lowest Q0)")
+    ax.axhline((1 - a.limit) * Qmin / 1e3, color="red", lw=1.2, ls="--", label=f"dQ/Q0 = {a.limit:g} (lowest Q0)")
     ax.axhline(0, color="black", lw=0.8)
     verdict = "safe" if a.safe else ("CONTACT LOST" if a.contact_lost else "UNSAFE")
-    ax.set_title(f"wheel loads: max dQ/Q0 = {a.max_unloading_ratio:.3f} at {a.critical.name} "
-                 f"(limit {a.limit:g}): {verdict}")
+    ax.set_title(
+        f"wheel loads: max dQ/Q0 = {a.max_unloading_ratio:.3f} at {a.critical.name} (limit {a.limit:g}): {verdict}"
+    )
     ax.set_xlabel("time (s)")
     ax.set_ylabel("Q (kN)")
     ax.legend(fontsize=7, ncol=5)

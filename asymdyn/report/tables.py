@@ -8,14 +8,14 @@ import numpy as np
 from rich.markup import escape
 from rich.table import Table
 
-from asymdyn.vehicle.comfort import PointComfort
-from asymdyn.vehicle.asymmetry import PermissibleRange
-from asymdyn.vehicle.criteria import Assessment
-from asymdyn.vehicle.frequency import ProfileFRF
-from asymdyn.vehicle.laplace import LaplaceRoute
-from asymdyn.vehicle.modal import Modes
-from asymdyn.vehicle.static import StaticState
-from asymdyn.vehicle.twist import TwistTest
+from asymdyn.vehicle.analysis.comfort import PointComfort
+from asymdyn.vehicle.analysis.frequency import ProfileFRF
+from asymdyn.vehicle.analysis.laplace import LaplaceRoute
+from asymdyn.vehicle.analysis.modal import Modes
+from asymdyn.vehicle.analysis.static import StaticState
+from asymdyn.vehicle.analysis.twist import TwistTest
+from asymdyn.vehicle.safety.assessment import Assessment
+from asymdyn.vehicle.search.asymmetry import PermissibleRange
 
 
 def modes_table(m: Modes) -> Table:
@@ -31,7 +31,9 @@ def modes_table(m: Modes) -> Table:
     """
     table = Table(title="Natural modes (undamped; angles in the paper's signs: +phix lowers the left side)")
     for col in ("#", "f (Hz)", "omega (rad/s)", "name", "group"):
-        table.add_column(col, justify="right" if col not in ("name", "group") else "left", no_wrap=col in ("name", "group"))
+        table.add_column(
+            col, justify="right" if col not in ("name", "group") else "left", no_wrap=col in ("name", "group")
+        )
     if m.damped is not None:
         table.add_column("damped f (Hz)", justify="right")
         table.add_column("zeta", justify="right")
@@ -63,7 +65,7 @@ def groups_table(m: Modes) -> Table:
 
 
 def coupling_table(coupling: dict) -> Table:
-    """Which parameter would couple which groups (:func:`~asymdyn.vehicle.modal.group_coupling`).
+    """Which parameter would couple which groups (:func:`~asymdyn.vehicle.analysis.modal.group_coupling`).
 
     Parameters
     ----------
@@ -102,8 +104,13 @@ def static_table(st: StaticState) -> Table:
     for col in ("wheel", "X (m)", "Y (m)", "Q0 (kN)", "share (%)"):
         table.add_column(col, justify="left" if col == "wheel" else "right")
     for w in st.wheels:
-        table.add_row(w.name, f"{w.at[0]:.3f}", f"{w.at[1]:.3f}", f"{w.load_n / 1e3:.3f}",
-                      f"{100 * w.load_n / st.total_weight_n:.2f}")
+        table.add_row(
+            w.name,
+            f"{w.at[0]:.3f}",
+            f"{w.at[1]:.3f}",
+            f"{w.load_n / 1e3:.3f}",
+            f"{100 * w.load_n / st.total_weight_n:.2f}",
+        )
     return table
 
 
@@ -123,8 +130,16 @@ def safety_table(a: Assessment) -> Table:
         table.add_column(col, justify="left" if col == "wheel" else "right")
     for w in a.wheels:
         contact = f"lost at {w.t_contact_lost_s:.3f} s" if w.contact_lost else "kept"
-        table.add_row(w.name, f"{w.static_load_n / 1e3:.2f}", f"{w.min_load_n / 1e3:.2f}", f"{w.max_load_n / 1e3:.2f}",
-                      f"{w.max_unloading_ratio:.3f}", f"{w.t_worst_s:.3f}", f"{w.s_worst_m:.2f}", contact)
+        table.add_row(
+            w.name,
+            f"{w.static_load_n / 1e3:.2f}",
+            f"{w.min_load_n / 1e3:.2f}",
+            f"{w.max_load_n / 1e3:.2f}",
+            f"{w.max_unloading_ratio:.3f}",
+            f"{w.t_worst_s:.3f}",
+            f"{w.s_worst_m:.2f}",
+            contact,
+        )
     return table
 
 
@@ -247,7 +262,7 @@ def ranges_table(ranges: Sequence[PermissibleRange], reference: str, under: str 
 
 
 def random_table(stats) -> Table:
-    """Per-wheel load statistics on random track (:mod:`asymdyn.vehicle.random_track`).
+    """Per-wheel load statistics on random track (:mod:`asymdyn.vehicle.analysis.spectral`).
 
     Parameters
     ----------
@@ -261,7 +276,16 @@ def random_table(stats) -> Table:
         title=f"Wheel loads on random track ({stats.speed_m_s * 3.6:.0f} km/h, {stats.length_m / 1e3:g} km, "
         f"level dQ/Q0 = {stats.limit:g}, Q0 = {stats.reference} reference)"
     )
-    cols = ("wheel", "Q static (kN)", "sigma (kN)", "nu0 (Hz)", "exceedances /km", "P over L", "E max dQ/Q0", "Q 99.85% (kN)")
+    cols = (
+        "wheel",
+        "Q static (kN)",
+        "sigma (kN)",
+        "nu0 (Hz)",
+        "exceedances /km",
+        "P over L",
+        "E max dQ/Q0",
+        "Q 99.85% (kN)",
+    )
     for col in cols:
         table.add_column(col, justify="left" if col == "wheel" else "right")
     for w in stats.wheels:
@@ -293,8 +317,14 @@ def twist_table(result: TwistTest) -> Table:
     for col in ("wheel", "X (m)", "Y (m)", "Q0 (kN)", "Q twisted (kN)", "dQ/Q0"):
         table.add_column(col, justify="left" if col == "wheel" else "right")
     for w in result.wheels:
-        table.add_row(w.name, f"{w.at[0]:.3f}", f"{w.at[1]:.3f}", f"{w.static_load_n / 1e3:.2f}",
-                      f"{w.twisted_load_n / 1e3:.2f}", f"{w.unloading_ratio:.3f}")
+        table.add_row(
+            w.name,
+            f"{w.at[0]:.3f}",
+            f"{w.at[1]:.3f}",
+            f"{w.static_load_n / 1e3:.2f}",
+            f"{w.twisted_load_n / 1e3:.2f}",
+            f"{w.unloading_ratio:.3f}",
+        )
     return table
 
 
@@ -315,6 +345,12 @@ def flights_table(a: Assessment) -> Table:
         table.add_column(col, justify="left" if col == "wheel" else "right")
     for f in a.flights or ():
         landing = "-" if f.landing_speed_m_s is None else f"{f.landing_speed_m_s:.3f}"
-        table.add_row(f.wheel, f"{f.t_off_s:.6f}", "-" if f.t_on_s is None else f"{f.t_on_s:.6f}",
-                      f"{1e3 * f.max_lift_m:.2f}", f"{f.t_max_lift_s:.3f}", landing)
+        table.add_row(
+            f.wheel,
+            f"{f.t_off_s:.6f}",
+            "-" if f.t_on_s is None else f"{f.t_on_s:.6f}",
+            f"{1e3 * f.max_lift_m:.2f}",
+            f"{f.t_max_lift_s:.3f}",
+            landing,
+        )
     return table

@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from asymdyn.report.figures import save_figure
-from asymdyn.vehicle.twist import TwistTest
+from asymdyn.vehicle.analysis.twist import TwistTest
 
 
 def plot_twist(result: TwistTest, path: str | Path) -> Path:

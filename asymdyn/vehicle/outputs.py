@@ -3,7 +3,7 @@
 Every time history of :func:`asymdyn.simulate` -- coordinates, spring deflections and
 forces, wheel loads, points -- is ``y = G u + c`` with ``u = (q, q', q'', h, h', h'')``
 at the same instant. The maps are built once from the assembled system; the engine
-composes them with its own state map (:meth:`asymdyn.vehicle.foh.ModalRecursion.state_map`)
+composes them with its own state map (:meth:`asymdyn.vehicle.analysis.foh.ModalRecursion.state_map`)
 so that each output is one matrix product per chunk of time, and only the outputs asked
 for are ever formed.
 """

@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import asymdyn
-from asymdyn.vehicle.profiles import SHAPES
+from asymdyn.vehicle.track.profiles import SHAPES
 
 ROOT = Path(__file__).parents[2]
 README = (ROOT / "README.md").read_text(encoding="utf-8")

@@ -82,7 +82,9 @@ def test_the_carrier_report_renders_in_chromium(report):
 
 @needs_chromium
 def test_without_a_motion_the_static_report_has_the_forward_run_only(tmp_path, capsys):
-    code, out, _ = run_cli(["carrier", "run", TABLE, "--duration", "0.2", "--static", "--report", str(tmp_path)], capsys)
+    code, out, _ = run_cli(
+        ["carrier", "run", TABLE, "--duration", "0.2", "--static", "--report", str(tmp_path)], capsys
+    )
     assert code == 0 and "report:" in out
     html = (tmp_path / "index.html").read_text()
     assert html.count('src="data:image/png;base64,') == 1 and "Programmed rotation" not in html
@@ -100,8 +102,8 @@ def test_an_unreachable_motion_exits_3_with_the_report_written(tmp_path, capsys)
     """One flywheel cannot make a carrier heave, sway and roll at once: least squares,
     the residual stays above the tolerance, exit 3 -- and the report says NOT SOLVED."""
     (tmp_path / "one.toml").write_text(
-        'gravity = [0, 0, 0]\n[carrier]\nmass = 10.0\ninertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n'
-        '[[flywheels]]\nat = [0.1, 0, 0]\naxis = [0, 0]\nmass = 1.0\ncog = [0, 0.01, 0]\n'
+        "gravity = [0, 0, 0]\n[carrier]\nmass = 10.0\ninertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n"
+        "[[flywheels]]\nat = [0.1, 0, 0]\naxis = [0, 0]\nmass = 1.0\ncog = [0, 0.01, 0]\n"
         'inertia = [[0.01, 0, 0], [0, 0.006, 0], [0, 0, 0.006]]\nspin = {kind = "constant", rate = 50.0}\n'
     )
     (tmp_path / "shake.toml").write_text(
@@ -117,6 +119,8 @@ def test_an_unreachable_motion_exits_3_with_the_report_written(tmp_path, capsys)
 
 
 def test_carrier_run_refuses_an_unreachable_tolerance_before_any_work(tmp_path, capsys):
-    code, _, err = run_cli(["carrier", "run", TABLE, MOTION, "--rtol", "1e-20", "--report", str(tmp_path / "r")], capsys)
+    code, _, err = run_cli(
+        ["carrier", "run", TABLE, MOTION, "--rtol", "1e-20", "--report", str(tmp_path / "r")], capsys
+    )
     assert code == 2 and "--rtol" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "r").exists()

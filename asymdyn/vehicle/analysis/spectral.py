@@ -1,0 +1,443 @@
+"""Wheel loads on random track as a Gaussian process: their statistics from the response
+spectrum (``asymdyn random``).
+
+The model is linear and the standard spectra are Gaussian, so each wheel's load is
+``Q(t) = Q_s + X(t)`` with Q_s its static load (asymmetry included) and X a stationary
+Gaussian process whose one-sided PSD is ``G_X(f) = H(f) S(n) H(f)^* / v`` (n = f / v:
+:func:`asymdyn.vehicle.analysis.frequency.response_psd`, both rails and their coherence or
+cross-level, the unsprung ``m_w h''`` through ``-omega^2`` times the profile -- the
+profile's acceleration spectrum). From its spectral moments
+``m_j = integral (2 pi f)^j G_X df``:
+
+* ``sigma = sqrt(m0)``, the rate's ``sqrt(m2)``, the bandwidth ``eps = sqrt(1 - m2^2/(m0 m4))``;
+* the mean up-crossing rate ``nu0 = sqrt(m2/m0) / (2 pi)``;
+* Rice's rate of reaching the unloading level ``Q <= (1 - limit) Q0`` (Q0 the criterion's
+  reference): ``nu = nu0 exp(-a^2 / (2 sigma^2))``, ``a = Q_s - (1 - limit) Q0``, per
+  second and per km;
+* over a run of length L (time T = L / v), exceedances as a Poisson stream:
+  ``P = 1 - exp(-nu T)``;
+* the expected largest unloading over L from Davenport's extreme-value result for a
+  Gaussian process, ``E[max X] = sigma (sqrt(2 ln(nu0 T)) + 0.5772 / sqrt(2 ln(nu0 T)))``;
+* the 99.85th percentile of Q, ``Q_s + 2.968 sigma`` (EN 14363 evaluates that statistic
+  of Q on its track sections).
+
+**The band and why the integrals converge.** The profiles are generated between the
+wavelengths ``wavelength_max`` and ``wavelength_min`` (default 100 m and 1 m), and the
+spectra used here are the same, zero outside: the integrals run over
+``f = v / wavelength_max .. v / wavelength_min`` and are finite whatever the moment. They
+do depend on the short-wavelength end -- the unsprung term grows as ``omega^4 S`` and
+dominates m2 and m4 -- so the figures hold for the profile as specified, not for a
+rail with shorter wavelengths. The grid is geometric with ``max(60, 6 / zeta_min)``
+points per decade (zeta_min the smallest damping ratio, at least 0.002) and an even
+number of intervals, and the moments are integrated by Simpson's rule in ``ln f``
+(``m_j = int G w^j f d(ln f)``), fourth order: every resonance peak has about 5 points
+across its half-power width. Against a reference (the trapezoidal rule on 4,000 points
+per decade) it is within 3e-6 of m0 and 8e-6 of m4 on the coach (ORE B176), 1e-6 on
+the road vehicle (ISO 8608 D), and 6e-6 with the coach's dampers at a tenth (zeta_min
+0.01): more accurate than the trapezoidal rule on 200 points per decade (1.4e-4 of m4
+on the coach), with 3.4 times fewer points. Tests hold the first and the last.
+
+Assumptions: linear (bilateral contact -- lift-off would end the Gaussian model, so
+a rate near the level ``Q = 0`` is an upper bound), Gaussian and stationary (a
+constant speed over homogeneous track).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+from scipy.integrate import simpson
+from scipy.special import ndtri
+
+from asymdyn.errors import InputError
+from asymdyn.vehicle.safety.criteria import Unloading
+from asymdyn.vehicle.safety.loads import Reference, axle_groups, axle_mean
+
+#: Davenport's constant (Euler's gamma) in the expected largest value of a Gaussian process.
+EULER_GAMMA = 0.5772156649015329
+
+
+#: The quantile EN 14363 evaluates on track sections (99.85 %): z = 2.968.
+QUANTILE = 0.9985
+
+
+@dataclass(frozen=True)
+class WheelStatistics:
+    """The load statistics of one wheel (see the module's docstring)."""
+
+    name: str
+    at: tuple[float, float]
+    static_load_n: float
+    reference_load_n: float
+    sigma_n: float
+    sigma_rate_n_s: float
+    bandwidth: float
+    upcrossing_rate_hz: float
+    exceedance_rate_hz: float
+    exceedance_rate_per_km: float
+    probability_over_length: float
+    expected_max_unloading_ratio: float
+    q_99_85_n: float
+
+    def to_dict(self) -> dict:
+        """The wheel's entry in ``random --json``.
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "name": self.name,
+            "at": list(self.at),
+            "static_load_n": self.static_load_n,
+            "reference_load_n": self.reference_load_n,
+            "sigma_n": self.sigma_n,
+            "sigma_rate_n_s": self.sigma_rate_n_s,
+            "bandwidth": self.bandwidth,
+            "upcrossing_rate_hz": self.upcrossing_rate_hz,
+            "exceedance_rate_hz": self.exceedance_rate_hz,
+            "exceedance_rate_per_km": self.exceedance_rate_per_km,
+            "probability_over_length": self.probability_over_length,
+            "expected_max_unloading_ratio": self.expected_max_unloading_ratio,
+            "q_99_85_n": self.q_99_85_n,
+        }
+
+
+@dataclass(frozen=True)
+class RandomTrackStatistics:
+    """Every wheel's load statistics on a random scenario over a run length."""
+
+    wheels: tuple[WheelStatistics, ...]
+    length_m: float
+    speed_m_s: float
+    limit: float
+    reference: str
+    band_hz: tuple[float, float]
+    frequencies: int
+    frequencies_hz: np.ndarray | None = None  # the grid, for the figure
+    psd: np.ndarray | None = None  # (F, n_wheels): the dynamic loads' one-sided PSD, N^2/Hz
+
+    @property
+    def worst(self) -> WheelStatistics:
+        """The wheel with the highest exceedance rate."""
+        return max(self.wheels, key=lambda w: (w.exceedance_rate_hz, w.expected_max_unloading_ratio))
+
+    @property
+    def risk_over_length(self) -> float:
+        """Probability that some wheel reaches the level over the length (Poisson, all wheels)."""
+        total = sum(w.exceedance_rate_hz for w in self.wheels)
+        return float(-np.expm1(-total * self.length_m / self.speed_m_s))
+
+    def to_dict(self, monte_carlo: MonteCarloEstimate | None = None, seeds: int = 0) -> dict:
+        """The ``random --json`` document.
+
+        Parameters
+        ----------
+        monte_carlo : MonteCarloEstimate, optional
+            Added as ``"monte_carlo"`` (``random --monte-carlo``).
+        seeds : int
+            How many seeds it ran.
+
+        Returns
+        -------
+        dict
+        """
+        doc = {
+            "length_m": self.length_m,
+            "speed_m_s": self.speed_m_s,
+            "wheels": [w.to_dict() for w in self.wheels],
+            "worst_wheel": self.worst.name,
+            "limit": self.limit,
+            "reference": self.reference,
+            "risk_over_length": self.risk_over_length,
+            "band_hz": list(self.band_hz),
+            "frequencies": self.frequencies,
+        }
+        if monte_carlo is not None:
+            doc["monte_carlo"] = monte_carlo.to_dict(seeds)
+        return doc
+
+    def describe(self) -> str:
+        """One line: the worst wheel and the risk over the length.
+
+        Returns
+        -------
+        str
+        """
+        w = self.worst
+        return (
+            f"worst wheel {w.name}: sigma {w.sigma_n / 1e3:.2f} kN, {w.exceedance_rate_per_km:.3g} exceedances "
+            f"of dQ/Q0 = {self.limit:g} per km, expected largest dQ/Q0 over {self.length_m / 1e3:g} km "
+            f"{w.expected_max_unloading_ratio:.3f}; risk over the length {self.risk_over_length:.3g}"
+        )
+
+
+def moment_weights(f: np.ndarray) -> np.ndarray:
+    """Quadrature weights of the spectral moments m0, m2, m4 on a grid: Simpson's rule in
+    ``ln f`` (module docstring), ``m_j = sum_k weights[k, j] G(f_k)``.
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Hz, increasing (geometric for the rule's full order).
+
+    Returns
+    -------
+    ndarray (F, 3)
+
+    Examples
+    --------
+    >>> f = np.geomspace(1.0, 10.0, 41)
+    >>> round(float(moment_weights(f)[:, 0].sum()), 5)  # int_1^10 df = 9
+    9.0
+    """
+    f = np.ascontiguousarray(f, dtype=float)
+    return _moment_weights(f.tobytes()).copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _moment_weights(key: bytes) -> np.ndarray:
+    """:func:`moment_weights` for a grid given by its bytes (a sweep calls it per batch)."""
+    f = np.frombuffer(key, dtype=float)
+    # the weights of scipy's Simpson rule for this grid: the rule applied to unit vectors
+    base = simpson(np.eye(len(f)), x=np.log(f), axis=0) * f
+    w = 2 * np.pi * f
+    return np.column_stack([base, base * w**2, base * w**4])
+
+
+def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) -> dict[str, np.ndarray]:
+    """The Gaussian-process figures of wheel loads from their PSD (module docstring).
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Hz.
+    G : ndarray (..., F, n_wheels)
+        One-sided PSD of Q - Q_s, N^2/Hz.
+    Qs, Q0 : ndarray (..., n_wheels)
+        Static loads and the ratio's reference loads, N.
+    limit : float
+        dQ/Q0 level.
+    speed, length_m : float
+        m/s, m.
+
+    Returns
+    -------
+    dict of str to ndarray (..., n_wheels)
+        ``sigma, sigma_rate, bandwidth, nu0, rate`` (Hz), ``probability``,
+        ``expected_max_ratio``, ``q_99_85``.
+    """
+    m0, m2, m4 = np.moveaxis(np.einsum("...fw,fj->...jw", G, moment_weights(f)), -2, 0)
+    sigma = np.sqrt(m0)
+    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
+    a = Qs - (1 - limit) * Q0  # how far below its mean the level lies
+    rate = nu0 * np.exp(-(a**2) / (2 * m0))
+    T = length_m / speed
+    lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1
+    expected_max = sigma * (lnT + EULER_GAMMA / lnT)
+    return {
+        "sigma": sigma,
+        "sigma_rate": np.sqrt(m2),
+        "bandwidth": np.sqrt(np.maximum(0.0, 1 - m2**2 / (m0 * m4))),
+        "nu0": nu0,
+        "rate": rate,
+        "probability": -np.expm1(-rate * T),
+        "expected_max_ratio": (Q0 - Qs + expected_max) / Q0,
+        "q_99_85": Qs + float(ndtri(QUANTILE)) * sigma,
+    }
+
+
+def check_random(scenario) -> None:
+    """Refuse a scenario whose profiles are not both random.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Raises
+    ------
+    InputError
+        Naming the side and its shape.
+    """
+    for side in ("left", "right"):
+        prof = getattr(scenario, side)
+        if not prof.random:
+            raise InputError(
+                f"{side}.shape",
+                f"{prof.shape!r} is deterministic; the random-track statistics need a random profile "
+                "(iso8608, fra, ore-b176) under both sides",
+            )
+
+
+def frequency_grid(system, scenario) -> np.ndarray:
+    """The geometric grid over the profile's band at the scenario's speed (module docstring).
+
+    Parameters
+    ----------
+    system : System
+    scenario : Scenario
+
+    Returns
+    -------
+    ndarray (F,)
+        Hz.
+    """
+    from asymdyn.vehicle.analysis.modal import damped_modes
+
+    prof = scenario.left
+    v = scenario.speed
+    lo, hi = v / prof.wavelength_max, v / prof.wavelength_min
+    if not hi > lo:
+        raise InputError("left.wavelength_min", "must be shorter than wavelength_max: the band is empty")
+    zeta = 1.0
+    if system.damped:
+        dm = damped_modes(system)
+        zeta = float(np.clip(np.min(dm.damping_ratio), 0.002, 1.0))
+    per_decade = max(60.0, 6.0 / zeta)
+    intervals = int(np.ceil(np.log10(hi / lo) * per_decade))
+    intervals += intervals % 2  # Simpson's rule: an even number of intervals
+    return np.geomspace(lo, hi, intervals + 1)
+
+
+def wheel_load_statistics(
+    vehicle,
+    scenario,
+    length_m: float = 10_000.0,
+    limit: float | None = None,
+    reference: str | None = None,
+    unsprung: bool = True,
+    refine: int = 1,
+) -> RandomTrackStatistics:
+    """The wheel-load statistics of a vehicle on a random scenario (module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    scenario : Scenario
+        Both profiles random.
+    length_m : float
+        Run length L, m.
+    limit : float, optional
+        Unloading-ratio limit (default EN 14363's 0.6).
+    reference : {"axle", "wheel"}, optional
+        Q0 of the ratio (default the wheelset mean).
+    unsprung : bool
+        With each wheel's ``m_w h''``.
+    refine : int
+        Points of the frequency grid multiplied by this (a convergence check).
+
+    Returns
+    -------
+    RandomTrackStatistics
+
+    Examples
+    --------
+    >>> import asymdyn
+    >>> from asymdyn.vehicle.track.scenario import scenario_from_dict
+    >>> sc = scenario_from_dict({"speed": "160 km/h", "left": {"shape": "ore-b176", "level": "high"}})
+    >>> st = wheel_load_statistics(asymdyn.preset("paper-9dof"), sc, 10e3)
+    >>> 0 < st.worst.sigma_n < 0.2 * st.worst.static_load_n
+    True
+    """
+    from asymdyn.vehicle.analysis.frequency import outputs, response_psd
+    from asymdyn.vehicle.analysis.static import static_state
+    from asymdyn.vehicle.assemble import assemble
+
+    check_random(scenario)
+    if not length_m > 0:
+        raise InputError("--length", f"must be > 0 m, got {length_m!r}")
+    criterion = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
+    system = assemble(vehicle)
+    st = static_state(vehicle, system)
+    out = outputs(system, coordinates=False, wheels=True, unsprung=unsprung)
+    names = [n.removeprefix("wheel ") for n in out.names]
+    Qs = np.array([st.wheel_load(w) for w in names])
+    positions = np.array([next(w.at for w in st.wheels if w.name == name) for name in names])
+    Q0 = axle_mean(Qs, axle_groups(positions)) if criterion.reference == "axle" else Qs
+    f = frequency_grid(system, scenario)
+    if refine > 1:
+        f = np.geomspace(f[0], f[-1], (len(f) - 1) * refine + 1)
+    v = scenario.speed
+    G = response_psd(system, v, f, scenario.left.cross_spectrum, out)  # (F, wheels), N^2/Hz
+    g = gaussian_figures(f, G, Qs, Q0, criterion.limit, v, length_m)
+    wheels = tuple(
+        WheelStatistics(
+            name=str(names[j]),
+            at=(float(positions[j, 0]), float(positions[j, 1])),
+            static_load_n=float(Qs[j]),
+            reference_load_n=float(Q0[j]),
+            sigma_n=float(g["sigma"][j]),
+            sigma_rate_n_s=float(g["sigma_rate"][j]),
+            bandwidth=float(g["bandwidth"][j]),
+            upcrossing_rate_hz=float(g["nu0"][j]),
+            exceedance_rate_hz=float(g["rate"][j]),
+            exceedance_rate_per_km=float(g["rate"][j] / v * 1e3),
+            probability_over_length=float(g["probability"][j]),
+            expected_max_unloading_ratio=float(g["expected_max_ratio"][j]),
+            q_99_85_n=float(g["q_99_85"][j]),
+        )
+        for j in range(len(names))
+    )
+    return RandomTrackStatistics(
+        wheels,
+        float(length_m),
+        float(v),
+        float(criterion.limit),
+        criterion.reference,
+        (float(f[0]), float(f[-1])),
+        len(f),
+        f,
+        G,
+    )
+
+
+@dataclass(frozen=True)
+class MonteCarloEstimate:
+    """The same figures measured on simulated histories (:func:`monte_carlo`).
+
+    Attributes
+    ----------
+    names : tuple of str
+    sigma_n, upcrossing_rate_hz, q_99_85_n : ndarray (n_wheels,)
+    exceedances : ndarray of int (n_wheels,)
+        Down-crossings of the unloading level.
+    seconds : float
+        Simulated time used (the transients left out).
+    """
+
+    names: tuple[str, ...]
+    sigma_n: np.ndarray
+    upcrossing_rate_hz: np.ndarray
+    q_99_85_n: np.ndarray
+    exceedances: np.ndarray
+    seconds: float
+
+    def to_dict(self, seeds: int) -> dict:
+        """The ``"monte_carlo"`` entry of ``random --json``.
+
+        Parameters
+        ----------
+        seeds : int
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "seeds": int(seeds),
+            "seconds": self.seconds,
+            "wheels": [
+                {
+                    "name": n,
+                    "sigma_n": float(self.sigma_n[j]),
+                    "upcrossing_rate_hz": float(self.upcrossing_rate_hz[j]),
+                    "q_99_85_n": float(self.q_99_85_n[j]),
+                    "exceedances": int(self.exceedances[j]),
+                }
+                for j, n in enumerate(self.names)
+            ],
+        }

@@ -1,0 +1,345 @@
+"""The twist test (EN 14363, safety against derailment on twisted track, quasi-static):
+the vehicle standing still on a twisted track, its static wheel loads and the unloading
+``dQ/Q0`` of every wheel against 0.6 (SPEC A.6).
+
+The track. Its cross-level ``c`` (left rail height minus right) changes along the
+track: by the car-body twist ``g*`` (per mille: mm of cross-level per m of track)
+between the bogie centres, base ``2a*``, and by the bogie twist ``g+`` within each
+bogie, base ``2a+`` (its wheelbase). At a wheel at X on a bogie centred at X_b::
+
+    c(X) = g* (X_b - X_mid) + g+ (X - X_b),     h = +c/2 (left), -c/2 (right)
+
+(X_mid halfway between the outer bogie centres; a constant cross-level is a rigid cant
+and changes no load). A vehicle whose wheelsets are not in bogies (a two-axle car, or
+the road preset's axles) sees the car-body twist alone, over its outer wheelsets.
+Each support follows its side's rail, as on a profile (SPEC A.5). All four sign
+combinations of (g*, g+) are solved and each wheel's worst one reported.
+
+The limit twists come from the base (the values commonly quoted for EN 14363, see
+REFERENCE.md: **not yet checked against the standard's text** -- the machinery does not
+depend on them, and ``--body-twist`` / ``--bogie-twist`` set others)::
+
+    g_lim = 7 per mille (2a < 4 m),  20/2a + 2 (4 m <= 2a <= 20 m),  3 (2a > 20 m)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
+from asymdyn.errors import InputError
+from asymdyn.vehicle.assemble import Support, ground_supports
+from asymdyn.vehicle.model import GROUND, Vehicle
+from asymdyn.vehicle.safety.loads import Reference, WheelLoadExtremes, axle_groups, axle_mean
+
+CASES = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)  # signs of (g*, g+)
+
+
+def limit_twist_per_mille(base_m: float) -> float:
+    """The limit twist over a base 2a, per mille (the commonly quoted EN 14363 values, unverified).
+
+    Parameters
+    ----------
+    base_m : float
+        The base 2a, m.
+
+    Returns
+    -------
+    float
+        mm of cross-level per m of track.
+
+    Examples
+    --------
+    >>> limit_twist_per_mille(2.56), round(limit_twist_per_mille(19.0), 4), limit_twist_per_mille(25.0)
+    (7.0, 3.0526, 3.0)
+    """
+    if base_m < 4.0:
+        return 7.0
+    if base_m <= 20.0:
+        return 20.0 / base_m + 2.0
+    return 3.0
+
+
+@dataclass(frozen=True)
+class TwistGeometry:
+    """Where the twist acts: the bases and each support's cross-level per unit twist.
+
+    Attributes
+    ----------
+    body_base_m : float
+        2a*: between the outer bogie centres (or outer wheelsets without bogies), m.
+    bogie_base_m : float or None
+        2a+: the longest bogie wheelbase, m; None without bogies.
+    body_lever, bogie_lever : ndarray (n_supports,)
+        ``X_b - X_mid`` and ``X - X_b`` of each support, m.
+    side : ndarray (n_supports,)
+        +1/2 left, -1/2 right, 0 on the centre line: h = side * c.
+    """
+
+    body_base_m: float
+    bogie_base_m: float | None
+    body_lever: np.ndarray
+    bogie_lever: np.ndarray
+    side: np.ndarray
+
+    def inputs(self, body_per_mille: float, bogie_per_mille: float) -> np.ndarray:
+        """Support displacements of the four sign cases of (g*, g+), m.
+
+        Parameters
+        ----------
+        body_per_mille, bogie_per_mille : float
+
+        Returns
+        -------
+        ndarray (n_supports, 4)
+        """
+        c = (
+            CASES[:, 0, None] * body_per_mille * self.body_lever
+            + CASES[:, 1, None] * bogie_per_mille * self.bogie_lever
+        ) / 1000.0  # (cases, ns)
+        return (self.side[None, :] * c).T
+
+
+def twist_geometry(vehicle: Vehicle, supports: tuple[Support, ...] | None = None) -> TwistGeometry:
+    """Find the bogies and wheelsets of a vehicle and the bases of the twist test.
+
+    A body that stands on ground springs at two or more wheelsets (distinct X) is a
+    bogie; the wheelsets are the left and right wheels at one X.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    supports : tuple of Support, optional
+        The ground supports (default: the vehicle's).
+
+    Returns
+    -------
+    TwistGeometry
+
+    Raises
+    ------
+    InputError
+        When no two wheelsets with a left and a right wheel are found.
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> g = twist_geometry(preset("paper-9dof"))
+    >>> round(g.body_base_m, 9), round(g.bogie_base_m, 9)
+    (19.0, 2.56)
+    """
+    supports = supports if supports is not None else ground_supports(vehicle)[0]
+    X = np.array([s.at[0] for s in supports])
+    Y = np.array([s.at[1] for s in supports])
+    owner: dict[tuple[float, float], str] = {}
+    for link in (*vehicle.springs, *vehicle.dampers):
+        if link.lower == GROUND:
+            owner.setdefault((link.at[0], link.at[1]), link.upper)
+    body = [owner.get(s.at, "") for s in supports]
+    wheelsets = np.unique(np.round(X, 3))
+    has_sides = [np.any((np.round(X, 3) == x) & (Y > 0)) and np.any((np.round(X, 3) == x) & (Y < 0)) for x in wheelsets]
+    if len(wheelsets) < 2 or not all(has_sides):
+        raise InputError(
+            "VEHICLE",
+            "twist test: looked for two or more wheelsets (ground springs at distinct X, each with a left and a "
+            f"right wheel, Y > 0 and Y < 0), found supports at X = {sorted(set(np.round(X, 3).tolist()))}",
+        )
+    per_body = {b: np.unique(np.round(X[[i for i, o in enumerate(body) if o == b]], 3)) for b in set(body)}
+    bogies = {b: xs for b, xs in per_body.items() if len(xs) >= 2}
+    if len(bogies) >= 2 and len(bogies) == len(per_body):
+        centre = {b: float(vehicle.body(b).cog[0]) for b in bogies}
+        xb = np.array([centre[b] for b in body])
+        body_base = max(centre.values()) - min(centre.values())
+        bogie_base: float | None = max(float(xs.max() - xs.min()) for xs in bogies.values())
+    else:  # wheelsets straight under the body (or on axles of their own): the car-body twist alone
+        xb = X.copy()
+        body_base = float(wheelsets.max() - wheelsets.min())
+        bogie_base = None
+    mid = 0.5 * (xb.max() + xb.min())
+    side = np.where(Y > 0, 0.5, np.where(Y < 0, -0.5, 0.0))
+    return TwistGeometry(float(body_base), bogie_base, xb - mid, X - xb, side)
+
+
+@dataclass(frozen=True)
+class TwistWheel:
+    """One wheel on the twisted track (its worst sign case)."""
+
+    name: str
+    at: tuple[float, float]
+    static_load_n: float
+    twisted_load_n: float
+    unloading_ratio: float
+
+
+@dataclass(frozen=True)
+class TwistTest:
+    """The twist test of one vehicle: the twists, each wheel's loads and the verdict."""
+
+    body_per_mille: float
+    bogie_per_mille: float
+    body_base_m: float
+    bogie_base_m: float | None
+    wheels: tuple[TwistWheel, ...]
+    limit: float
+    reference: str
+
+    @property
+    def max_unloading_ratio(self) -> float:
+        """The worst dQ/Q0 over the wheels."""
+        return max(w.unloading_ratio for w in self.wheels)
+
+    @property
+    def safe(self) -> bool:
+        """Every wheel at or below the limit and still pressing on the rail."""
+        return self.max_unloading_ratio <= self.limit and all(w.twisted_load_n > 0 for w in self.wheels)
+
+    def describe(self) -> str:
+        """The verdict in one line.
+
+        Returns
+        -------
+        str
+        """
+        worst = max(self.wheels, key=lambda w: w.unloading_ratio)
+        bogie = (
+            f", bogie {self.bogie_per_mille:.3g} per mille over {self.bogie_base_m:g} m" if self.bogie_base_m else ""
+        )
+        return (
+            f"twist test: car body {self.body_per_mille:.3g} per mille over {self.body_base_m:g} m{bogie}: "
+            f"max dQ/Q0 = {self.max_unloading_ratio:.3f} at wheel {worst.name}, limit {self.limit:g}: "
+            + ("SAFE" if self.safe else "UNSAFE")
+        )
+
+    def to_dict(self) -> dict:
+        """The ``twist --json`` document (SPEC A.6 and issue 9).
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "twist": {
+                "body_per_mille": self.body_per_mille,
+                "bogie_per_mille": self.bogie_per_mille,
+                "body_base_m": self.body_base_m,
+                "bogie_base_m": self.bogie_base_m,
+            },
+            "wheels": [
+                {
+                    "name": w.name,
+                    "at": list(w.at),
+                    "static_load_n": w.static_load_n,
+                    "twisted_load_n": w.twisted_load_n,
+                    "unloading_ratio": w.unloading_ratio,
+                }
+                for w in self.wheels
+            ],
+            "max_unloading_ratio": self.max_unloading_ratio,
+            "limit": self.limit,
+            "reference": self.reference,
+            "safe": self.safe,
+        }
+
+
+def twist_inputs(
+    vehicle: Vehicle, body_per_mille: float | None = None, bogie_per_mille: float | None = None
+) -> tuple[TwistGeometry, float, float, np.ndarray]:
+    """The geometry, the twists (the limits of the bases unless given) and the support
+    displacements of the four sign cases.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    body_per_mille, bogie_per_mille : float, optional
+
+    Returns
+    -------
+    geometry : TwistGeometry
+    body_per_mille, bogie_per_mille : float
+    h : ndarray (n_supports, 4)
+    """
+    geo = twist_geometry(vehicle)
+    g_body = limit_twist_per_mille(geo.body_base_m) if body_per_mille is None else float(body_per_mille)
+    if geo.bogie_base_m is None:
+        g_bogie = 0.0
+    else:
+        g_bogie = limit_twist_per_mille(geo.bogie_base_m) if bogie_per_mille is None else float(bogie_per_mille)
+    return geo, g_body, g_bogie, geo.inputs(g_body, g_bogie)
+
+
+def twisted_extremes(
+    top, values: np.ndarray, body_per_mille: float | None = None, bogie_per_mille: float | None = None
+) -> WheelLoadExtremes:
+    """The static loads of a batch of variants on level and on twisted track, as the
+    extremes a criterion reads (smallest and largest over the four sign cases).
+
+    Parameters
+    ----------
+    top : Topology
+    values : ndarray (B, P)
+    body_per_mille, bogie_per_mille : float, optional
+
+    Returns
+    -------
+    WheelLoadExtremes
+        Sample indices 0 (a static test has no time).
+    """
+    from asymdyn.vehicle.analysis.batch import static_wheel_loads
+
+    _, _, _, h = twist_inputs(top.vehicle, body_per_mille, bogie_per_mille)
+    Q0, Q = static_wheel_loads(top, values, h)
+    zero = np.zeros(Q0.shape, dtype=int)
+    return WheelLoadExtremes(top.wheels, top.positions, Q0, Q.min(axis=-1), Q.max(axis=-1), zero, zero)
+
+
+def twist_test(
+    vehicle: Vehicle,
+    reference: Reference = Q0_REFERENCE,
+    limit: float = UNLOADING_LIMIT,
+    body_per_mille: float | None = None,
+    bogie_per_mille: float | None = None,
+) -> TwistTest:
+    """The twist test of a vehicle.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    reference : {"axle", "wheel"}
+        Q0 of dQ/Q0 (the wheelset mean on level track, EN 14363).
+    limit : float
+    body_per_mille, bogie_per_mille : float, optional
+        The twists; default the limit twists of the bases.
+
+    Returns
+    -------
+    TwistTest
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> t = twist_test(preset("paper-9dof"))
+    >>> round(t.max_unloading_ratio, 3), t.safe
+    (0.149, True)
+    """
+    from asymdyn.vehicle.analysis.batch import Topology, static_wheel_loads
+
+    top = Topology(vehicle)
+    geo, g_body, g_bogie, h = twist_inputs(vehicle, body_per_mille, bogie_per_mille)
+    Q0, Q = static_wheel_loads(top, top.params.values[None], h)
+    Q0, Q = Q0[0], Q[0]
+    ref = Q0 if reference == "wheel" else axle_mean(Q0, axle_groups(top.positions))
+    ratio = (ref[:, None] - Q) / ref[:, None]  # (nw, cases)
+    worst = ratio.argmax(axis=1)
+    wheels = tuple(
+        TwistWheel(
+            name,
+            (float(top.positions[j, 0]), float(top.positions[j, 1])),
+            float(Q0[j]),
+            float(Q[j, worst[j]]),
+            float(ratio[j, worst[j]]),
+        )
+        for j, name in enumerate(top.wheels)
+    )
+    return TwistTest(g_body, g_bogie, geo.body_base_m, geo.bogie_base_m, wheels, float(limit), reference)

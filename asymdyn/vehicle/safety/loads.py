@@ -1,0 +1,230 @@
+"""Wheel loads as the criteria read them: the Q0 reference (a wheel's own static load, or
+its wheelset's mean, :func:`axle_mean`), the extremes of one response or of a batch of
+variants (:class:`WheelLoadExtremes`), and the running extremes of a history seen chunk
+by chunk (:class:`LoadTracker`). Figures only: nothing here computes a response."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+Reference = Literal["wheel", "axle"]
+
+
+def axle_groups(positions: np.ndarray) -> np.ndarray:
+    """Axle index of each wheel: wheels at the same X (to 1 mm) share an axle.
+
+    Parameters
+    ----------
+    positions : ndarray (n_wheels, 2)
+
+    Returns
+    -------
+    ndarray of int (n_wheels,)
+
+    Examples
+    --------
+    >>> axle_groups(np.array([[10.75, 1.0], [10.75, -1.0], [8.25, 1.0]])).tolist()
+    [1, 1, 0]
+    """
+    keys = np.round(np.asarray(positions)[:, 0], 3)
+    _, idx = np.unique(keys, return_inverse=True)
+    return idx
+
+
+def axle_mean(Q0: np.ndarray, axle: np.ndarray) -> np.ndarray:
+    """Mean static load of each wheel's axle, broadcast back to the wheels.
+
+    Parameters
+    ----------
+    Q0 : ndarray (..., n_wheels)
+    axle : ndarray of int (n_wheels,)
+
+    Returns
+    -------
+    ndarray (..., n_wheels)
+
+    Examples
+    --------
+    >>> axle_mean(np.array([40e3, 60e3, 50e3]), np.array([0, 0, 1])).tolist()
+    [50000.0, 50000.0, 50000.0]
+    """
+    n = axle.max() + 1
+    onehot = np.eye(n)[axle]  # (nw, n_axles)
+    return (Q0 @ onehot / onehot.sum(axis=0)) @ onehot.T
+
+
+@dataclass(frozen=True)
+class WheelLoadExtremes:
+    """Per variant (leading axis, B = 1 for one response) and wheel: the static load Q0,
+    the smallest and largest load Q(t), and the sample index of each.
+
+    Attributes
+    ----------
+    wheels : tuple of str
+    positions : ndarray (n_wheels, 2)
+    static_load, min_load, max_load : ndarray (B, n_wheels)
+        N.
+    argmin, argmax : ndarray of int (B, n_wheels)
+        Sample indices of the extremes.
+    """
+
+    wheels: tuple[str, ...]
+    positions: np.ndarray
+    static_load: np.ndarray
+    min_load: np.ndarray
+    max_load: np.ndarray
+    argmin: np.ndarray
+    argmax: np.ndarray
+
+    @classmethod
+    def from_history(
+        cls, loads: np.ndarray, static: np.ndarray, wheels: Sequence[str], positions: np.ndarray
+    ) -> WheelLoadExtremes:
+        """The extremes of one load history.
+
+        Parameters
+        ----------
+        loads : ndarray (N, n_wheels)
+            Q(t), N.
+        static : ndarray (n_wheels,)
+            Q0, N.
+        wheels : sequence of str
+        positions : array_like (n_wheels, 2)
+
+        Returns
+        -------
+        WheelLoadExtremes
+            With B = 1.
+        """
+        return cls(
+            tuple(wheels),
+            np.asarray(positions, dtype=float).reshape(-1, 2),
+            np.asarray(static)[None],
+            loads.min(axis=0)[None],
+            loads.max(axis=0)[None],
+            loads.argmin(axis=0)[None],
+            loads.argmax(axis=0)[None],
+        )
+
+    def reference_load(self, reference: Reference) -> np.ndarray:
+        """Q0 of a ratio: the wheel's own static load, or the mean of its axle's wheels.
+
+        Parameters
+        ----------
+        reference : {"wheel", "axle"}
+
+        Returns
+        -------
+        ndarray (B, n_wheels)
+        """
+        if reference == "wheel":
+            return self.static_load
+        return axle_mean(self.static_load, axle_groups(self.positions))
+
+    @property
+    def contact_lost(self) -> np.ndarray:
+        """(B, n_wheels): the load reached zero somewhere."""
+        return self.min_load <= 0
+
+    def with_unilateral_contact(self) -> WheelLoadExtremes:
+        """The extremes of the same runs with unilateral contact, from the bilateral ones.
+
+        Exact for the smallest load: up to the first instant a load reaches zero the two
+        models are the same system, so a run whose loads stay positive is unchanged, and a
+        run where one reaches zero lifts off there, and with unilateral contact no load
+        is ever below zero -- its smallest load is 0, ``dQ/Q0 = 1`` against its own Q0.
+        Only the sample of that minimum is the bilateral model's deepest unloading, not
+        the lift-off instant; and the largest loads after a lift-off (the landing) are
+        not those of the unilateral run, so they are only as good as the bilateral model.
+
+        Returns
+        -------
+        WheelLoadExtremes
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> ex = WheelLoadExtremes.from_history(np.array([[5e4], [-1e3]]), np.array([5e4]), ["1L"], [[0, 1]])
+        >>> float(ex.with_unilateral_contact().min_load[0, 0])
+        0.0
+        """
+        return dataclasses.replace(self, min_load=np.maximum(self.min_load, 0.0))
+
+
+class LoadTracker:
+    """The extremes of a load history seen chunk by chunk (a streaming run, or the
+    chunks of one): smallest and largest Q of every wheel with their sample, and the
+    first sample where it reached zero.
+
+    Parameters
+    ----------
+    n_wheels : int
+
+    Examples
+    --------
+    >>> tr = LoadTracker(1)
+    >>> tr.update(0, np.array([[5e4], [3e4]]))
+    >>> tr.update(2, np.array([[-1e3], [6e4]]))
+    >>> tr.min_load.tolist(), tr.argmin.tolist(), tr.argmax.tolist(), tr.first_lost.tolist()
+    ([-1000.0], [2], [3], [2])
+    """
+
+    def __init__(self, n_wheels: int):
+        self.min_load = np.full(n_wheels, np.inf)
+        self.max_load = np.full(n_wheels, -np.inf)
+        self.argmin = np.zeros(n_wheels, dtype=int)
+        self.argmax = np.zeros(n_wheels, dtype=int)
+        self.first_lost = np.full(n_wheels, -1)
+
+    def update(self, k0: int, loads: np.ndarray) -> None:
+        """Take in the loads of samples k0, k0 + 1, ...
+
+        Parameters
+        ----------
+        k0 : int
+            Index of the chunk's first sample.
+        loads : ndarray (L, n_wheels)
+            N.
+        """
+        cols = np.arange(loads.shape[1])
+        i, j = loads.argmin(axis=0), loads.argmax(axis=0)
+        lo, hi = loads[i, cols], loads[j, cols]
+        better = lo < self.min_load  # strict: the first sample of a tie, as argmin over the whole
+        self.min_load = np.where(better, lo, self.min_load)
+        self.argmin = np.where(better, k0 + i, self.argmin)
+        better = hi > self.max_load
+        self.max_load = np.where(better, hi, self.max_load)
+        self.argmax = np.where(better, k0 + j, self.argmax)
+        if np.any(lo <= 0):
+            lost = loads <= 0
+            first = np.where(lost.any(axis=0), k0 + lost.argmax(axis=0), -1)
+            self.first_lost = np.where(self.first_lost < 0, first, self.first_lost)
+
+    def extremes(self, static: np.ndarray, wheels: Sequence[str], positions) -> WheelLoadExtremes:
+        """The extremes so far as :class:`WheelLoadExtremes` (B = 1).
+
+        Parameters
+        ----------
+        static : ndarray (n_wheels,)
+            Q0, N.
+        wheels : sequence of str
+        positions : array_like (n_wheels, 2)
+
+        Returns
+        -------
+        WheelLoadExtremes
+        """
+        return WheelLoadExtremes(
+            tuple(wheels),
+            np.asarray(positions, dtype=float).reshape(-1, 2),
+            np.asarray(static, dtype=float)[None],
+            self.min_load[None],
+            self.max_load[None],
+            self.argmin[None],
+            self.argmax[None],
+        )
