@@ -44,12 +44,27 @@ SPECTRAL_BATCH = 64
 #: Variants per stored chunk (Parquet part) of a sweep: what an interruption can lose.
 SWEEP_CHUNK = 64
 
+#: Points of a permissible-range scan before its ends are refined (``asymmetry --grid``).
+RANGE_POINTS = 41
+
+#: Points per parameter of a two-asymmetry map (``asymmetry --grid`` with two ``--param``;
+#: the main job's map).
+MAP_POINTS = 15
+
+#: Seconds at the start of each Monte Carlo run left out of its statistics: the start
+#: from rest settles (the coach's slowest mode, ~1 Hz with 10-20 % damping, decays in ~2 s).
+MONTE_CARLO_SETTLE_S = 5.0
+
 #: Output samples per period of the highest natural frequency that ``simulate`` asks for.
 SAMPLES_PER_PERIOD = 8
 
 #: Relative and absolute tolerances of the carrier's forward integration (DOP853).
 CARRIER_RTOL = 1e-9
 CARRIER_ATOL = 1e-12
+
+#: Tolerance on the relative residual |R| / max |P| of the carrier's inverse problem
+#: (programmed rotation), in ``programmed_rotation``, ``carrier_job`` and the commands.
+INVERSE_RTOL = 1e-8
 
 #: The memory a single request may plan to use before it is refused (bytes): a quarter of
 #: the 24 GiB machine this project runs on, leaving room for the temporaries.

@@ -4,6 +4,9 @@ Carlo estimate take their client from here."""
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
+
 from asymdyn.errors import InputError
 
 
@@ -26,7 +29,7 @@ def dask_client(workers: int | None, scheduler: str | None):
     Raises
     ------
     InputError
-        ``--scheduler`` unreachable or not Dask, ``--workers`` < 1.
+        `scheduler` unreachable or not Dask, `workers` < 1.
     """
     from distributed import Client, LocalCluster
 
@@ -44,12 +47,35 @@ def dask_client(workers: int | None, scheduler: str | None):
             dask.config.config.clear()
             dask.config.config.update(before)
             raise InputError(
-                "--scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc.__class__.__name__})"
+                "scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc.__class__.__name__})"
             ) from None
     if workers is None or workers < 1:
-        raise InputError("--workers", f"must be >= 1, got {workers}")
+        raise InputError("workers", f"must be >= 1, got {workers}")
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
     return Client(cluster), cluster
+
+
+@contextlib.contextmanager
+def dask_session(workers: int | None, scheduler: str | None) -> Iterator:
+    """:func:`dask_client` as a context: the client, and its local cluster if one was
+    started, closed on the way out (an interruption included).
+
+    Parameters
+    ----------
+    workers : int, optional
+    scheduler : str, optional
+
+    Yields
+    ------
+    distributed.Client
+    """
+    client, cluster = dask_client(workers, scheduler)
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def probe_scheduler(address: str, timeout: float = 5.0) -> None:
@@ -92,4 +118,4 @@ def probe_scheduler(address: str, timeout: float = 5.0) -> None:
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
     if not ok:
-        raise InputError("--scheduler", f"cannot reach a Dask scheduler at {address!r}: {reason}")
+        raise InputError("scheduler", f"cannot reach a Dask scheduler at {address!r}: {reason}")

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asymdyn.defaults import Q0_REFERENCE, RANDOM_RISK_PER_KM, UNLOADING_LIMIT
+from asymdyn.defaults import MAP_POINTS, Q0_REFERENCE, RANDOM_RISK_PER_KM, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.vehicle.analysis.modal import Modes, modes
 from asymdyn.vehicle.analysis.response import Response, simulate
@@ -130,7 +130,7 @@ def main_job(
     else:
         second = ("secondary.lr_ratio", (0.25, 4.0))
     lo2, hi2 = sorted(second[1])
-    amap = asymmetry_map(space, cog_y.param, cog_y.range, second[0], (lo2, hi2), 15, criterion, progress=progress)
+    amap = asymmetry_map(space, cog_y.param, cog_y.range, second[0], (lo2, hi2), MAP_POINTS, criterion, progress=progress)
     random: RandomTrackStatistics | None = None
     random_ranges: tuple[PermissibleRange, ...] = ()
     if scenario.left.random and scenario.right is not None and scenario.right.random:

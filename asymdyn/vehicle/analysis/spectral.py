@@ -47,15 +47,14 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import cast
 
 import numpy as np
 from scipy.integrate import simpson
 from scipy.special import ndtri
 
 from asymdyn.errors import InputError
-from asymdyn.vehicle.safety.criteria import Unloading
-from asymdyn.vehicle.safety.loads import Reference, axle_groups, axle_mean
+from asymdyn.vehicle.safety.criteria import get_criterion
+from asymdyn.vehicle.safety.loads import reference_load, rice_rate
 
 #: Davenport's constant (Euler's gamma) in the expected largest value of a Gaussian process.
 EULER_GAMMA = 0.5772156649015329
@@ -209,6 +208,32 @@ def _moment_weights(key: bytes) -> np.ndarray:
     return np.column_stack([base, base * w**2, base * w**4])
 
 
+def spectral_moments(f: np.ndarray, G: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The spectral moments ``m_j = integral (2 pi f)^j G df``, j = 0, 2, 4, of one-sided
+    PSDs on the grid `f` (:func:`moment_weights`).
+
+    Parameters
+    ----------
+    f : ndarray (F,)
+        Hz.
+    G : ndarray (..., F, n)
+        One-sided PSDs.
+
+    Returns
+    -------
+    m0, m2, m4 : ndarray (..., n)
+
+    Examples
+    --------
+    >>> f = np.geomspace(1.0, 10.0, 41)
+    >>> m0, _, _ = spectral_moments(f, np.ones((41, 1)))
+    >>> round(float(m0[0]), 5)   # a white PSD of 1 over 1..10 Hz
+    9.0
+    """
+    m0, m2, m4 = np.moveaxis(np.einsum("...fw,fj->...jw", G, moment_weights(f)), -2, 0)
+    return m0, m2, m4
+
+
 def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) -> dict[str, np.ndarray]:
     """The Gaussian-process figures of wheel loads from their PSD (module docstring).
 
@@ -231,11 +256,10 @@ def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) 
         ``sigma, sigma_rate, bandwidth, nu0, rate`` (Hz), ``probability``,
         ``expected_max_ratio``, ``q_99_85``.
     """
-    m0, m2, m4 = np.moveaxis(np.einsum("...fw,fj->...jw", G, moment_weights(f)), -2, 0)
+    m0, m2, m4 = spectral_moments(f, G)
     sigma = np.sqrt(m0)
     nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
-    a = Qs - (1 - limit) * Q0  # how far below its mean the level lies
-    rate = nu0 * np.exp(-(a**2) / (2 * m0))
+    rate = rice_rate(m0, m2, Qs - (1 - limit) * Q0)  # the level lies Qs - (1 - limit) Q0 below the mean
     T = length_m / speed
     lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1
     expected_max = sigma * (lnT + EULER_GAMMA / lnT)
@@ -350,14 +374,14 @@ def wheel_load_statistics(
     check_random(scenario)
     if not length_m > 0:
         raise InputError("--length", f"must be > 0 m, got {length_m!r}")
-    criterion = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
+    criterion = get_criterion("unloading", limit=limit, reference=reference)
     system = assemble(vehicle)
     st = static_state(vehicle, system)
     out = outputs(system, coordinates=False, wheels=True, unsprung=unsprung)
     names = [n.removeprefix("wheel ") for n in out.names]
     Qs = np.array([st.wheel_load(w) for w in names])
     positions = np.array([next(w.at for w in st.wheels if w.name == name) for name in names])
-    Q0 = axle_mean(Qs, axle_groups(positions)) if criterion.reference == "axle" else Qs
+    Q0 = reference_load(Qs, positions, criterion.reference)
     f = frequency_grid(system, scenario)
     if refine > 1:
         f = np.geomspace(f[0], f[-1], (len(f) - 1) * refine + 1)

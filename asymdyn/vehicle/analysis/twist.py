@@ -32,7 +32,8 @@ from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.vehicle.assemble import Support, ground_supports
 from asymdyn.vehicle.model import GROUND, Vehicle
-from asymdyn.vehicle.safety.loads import Reference, WheelLoadExtremes, axle_groups, axle_mean
+from asymdyn.vehicle.safety.criteria import is_safe
+from asymdyn.vehicle.safety.loads import Reference, WheelLoadExtremes, reference_load
 
 CASES = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)  # signs of (g*, g+)
 
@@ -193,7 +194,8 @@ class TwistTest:
     @property
     def safe(self) -> bool:
         """Every wheel at or below the limit and still pressing on the rail."""
-        return self.max_unloading_ratio <= self.limit and all(w.twisted_load_n > 0 for w in self.wheels)
+        lost = any(w.twisted_load_n <= 0 for w in self.wheels)
+        return bool(is_safe(self.max_unloading_ratio, self.limit, lost))
 
     def describe(self) -> str:
         """The verdict in one line.
@@ -329,7 +331,7 @@ def twist_test(
     geo, g_body, g_bogie, h = twist_inputs(vehicle, body_per_mille, bogie_per_mille)
     Q0, Q = static_wheel_loads(top, top.params.values[None], h)
     Q0, Q = Q0[0], Q[0]
-    ref = Q0 if reference == "wheel" else axle_mean(Q0, axle_groups(top.positions))
+    ref = reference_load(Q0, top.positions, reference)
     ratio = (ref[:, None] - Q) / ref[:, None]  # (nw, cases)
     worst = ratio.argmax(axis=1)
     wheels = tuple(

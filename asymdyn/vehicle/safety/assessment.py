@@ -249,7 +249,7 @@ def assess_tracked(
     criterion = criterion or Unloading()
     t = lambda k: t0 + k * dt  # noqa: E731  (uniform samples: no time array needed)
     ex = tracker.extremes(static, names, positions)
-    ratio, where = (x[0] for x in criterion.per_wheel(ex))
+    ratio, where = (x[0] for x in criterion.judge(ex))
     Q0 = criterion.reference_load(ex)[0]
     out = []
     for j, name in enumerate(names):

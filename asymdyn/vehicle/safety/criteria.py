@@ -1,71 +1,195 @@
-"""Running-safety criteria behind one small protocol (SPEC A.6).
+"""Running-safety criteria: rules only -- figures in, verdicts out (SPEC A.6, A.9).
 
-A criterion has a ``name``, a ``limit`` and a per-wheel evaluation over
-:class:`WheelLoadExtremes` -- the static, smallest and largest wheel loads of one
-response or of a batch of variants, with the sample where each extreme occurs. The
-verdict is one rule for every user (``simulate``, the batched engine, the asymmetry
-search, sweeps, the report): :func:`is_safe` -- every criterion at or below its
-limit, and every wheel in contact (Q > 0; past that the linear model is not valid).
+Every criterion is a frozen dataclass deriving from :class:`Criterion`, whose contract
+(in the manner of scipy's ``OdeSolver``) is:
 
-The first criterion is EN 14363's wheel unloading ``dQ/Q0 = (Q0 - Qmin)/Q0 <= 0.6``
-(:class:`Unloading`); a new one is a class here with the same members (``name``,
-``label``, ``limit``, ``per_wheel``; built as ``cls(limit=..., reference=...)``), added
-to :data:`CRITERIA` -- the command line, the batched search, sweeps and reports take it
-from there.
+1. Class attributes ``name`` (its key in :data:`CRITERIA`), ``label`` (how tables and
+   plots name its figure) and ``route``: which engine computes the figures it judges --
+   ``"time"`` (wheel-load extremes of a response over a scenario), ``"static"`` (the
+   vehicle standing on a test track: the EN 14363 twist test) or ``"spectral"`` (the
+   load spectra on random track, no time simulation). The engines live in
+   :mod:`asymdyn.vehicle.analysis`; the search looks the route up in
+   :data:`asymdyn.vehicle.search.routes.ROUTES` and never asks what a criterion can do.
+2. Fields: ``limit`` (safe while the worst figure is at or below it), ``reference`` (Q0:
+   the wheelset mean or the wheel's own static load), and the settings of its
+   evaluation (a twist, a level). Every field but ``limit`` is part of its identity
+   (:meth:`Criterion.key`, a sweep's fingerprint).
+3. :meth:`Criterion.judge` turns figures into a figure per variant and wheel (larger is
+   worse) and the sample of its worst case: :class:`~asymdyn.vehicle.safety.loads.WheelLoadExtremes`
+   for the time and static routes, :class:`~asymdyn.vehicle.safety.loads.LoadSpectra`
+   for the spectral one. It computes nothing else.
+4. The verdict is one rule for every user (``simulate``, the batched engine, the
+   asymmetry search, sweeps, the twist test, the report): :func:`is_safe` -- the figure
+   at or below its limit and every wheel in contact.
+
+A new criterion is one class here with :func:`register`; the command line
+(``asymdyn asymmetry --criterion NAME``), the batched search, sweeps and reports take
+it from there (:func:`get_criterion`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
-from asymdyn.vehicle.safety.loads import Reference, WheelLoadExtremes, axle_groups, axle_mean
+from asymdyn.errors import InputError
+from asymdyn.vehicle.safety.loads import LoadSpectra, Reference, WheelLoadExtremes, rice_rate
+
+Route = Literal["time", "static", "spectral"]
+
+#: The routes a criterion may declare (the engines: :mod:`asymdyn.vehicle.search.routes`).
+ROUTE_NAMES: tuple[Route, ...] = ("time", "static", "spectral")
 
 
-class Criterion(Protocol):
-    """What a safety criterion is: a name, a limit, and a figure per wheel (larger is worse).
+@dataclass(frozen=True)
+class Criterion:
+    """The base of every safety criterion (module docstring, rules 1-4).
 
-    A dataclass with the fields ``name``, ``label`` and ``limit`` and the method
-    :meth:`per_wheel` satisfies it (:class:`Unloading`).
+    Parameters
+    ----------
+    limit : float
+        Safe while the worst figure is at or below it.
+    reference : {"axle", "wheel"}
+        Q0 of a ratio: the mean static load of the wheel's wheelset (EN 14363), or its own.
     """
 
-    @property
-    def name(self) -> str:
-        """The criterion's name (``"unloading"``)."""
-        ...
+    name: ClassVar[str] = ""
+    label: ClassVar[str] = ""
+    route: ClassVar[Route] = "time"
 
-    @property
-    def label(self) -> str:
-        """How tables and plots name its figure (``"dQ/Q0"``)."""
-        ...
+    limit: float = UNLOADING_LIMIT
+    reference: Reference = Q0_REFERENCE
 
-    @property
-    def limit(self) -> float:
-        """Safe while the figure is at or below it."""
-        ...
-
-    def per_wheel(self, extremes: WheelLoadExtremes) -> tuple[np.ndarray, np.ndarray]:
+    def judge(self, figures: Any) -> tuple[np.ndarray, np.ndarray]:
         """The figure of every variant and wheel, and the sample index of its worst case.
 
         Parameters
         ----------
-        extremes : WheelLoadExtremes
+        figures : WheelLoadExtremes or LoadSpectra
+            What the criterion's route computed.
 
         Returns
         -------
         value : ndarray (B, n_wheels)
         where : ndarray of int (B, n_wheels)
         """
-        ...
+        raise NotImplementedError(f"{type(self).__name__} must define judge()")
+
+    def reference_load(self, figures: WheelLoadExtremes | LoadSpectra) -> np.ndarray:
+        """Q0 of the ratio, (B, n_wheels).
+
+        Parameters
+        ----------
+        figures : WheelLoadExtremes or LoadSpectra
+
+        Returns
+        -------
+        ndarray
+        """
+        return figures.reference_load(self.reference)
+
+    def settings(self) -> dict[str, Any]:
+        """The settings of its evaluation: every field but ``limit`` and ``reference``.
+
+        Returns
+        -------
+        dict
+        """
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("limit", "reference")}
+
+    def key(self) -> list:
+        """What of the criterion changes its figures (the limit does not): name,
+        reference and every setting that is set.
+
+        Returns
+        -------
+        list
+        """
+        return [self.name, self.reference, *(v for v in self.settings().values() if v is not None)]
+
+    @property
+    def needs_scenario(self) -> bool:
+        """Whether its route runs the vehicle over a scenario (every route but the static one)."""
+        return self.route != "static"
 
 
+#: The criteria by name, for ``asymmetry --criterion`` (:func:`register`, :func:`get_criterion`).
+CRITERIA: dict[str, type[Criterion]] = {}
+
+
+def register(cls: type[Criterion]) -> type[Criterion]:
+    """Add a criterion class to :data:`CRITERIA` under its ``name`` (a class decorator).
+
+    Parameters
+    ----------
+    cls : type
+        A subclass of :class:`Criterion` with a ``name`` and a ``route`` of :data:`ROUTE_NAMES`.
+
+    Returns
+    -------
+    type
+        `cls`, registered.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Criterion)) or not cls.name:
+        raise TypeError(f"{cls!r}: a criterion derives from Criterion and has a name")
+    if cls.route not in ROUTE_NAMES:
+        raise TypeError(f"{cls.__name__}.route: one of {', '.join(ROUTE_NAMES)}, got {cls.route!r}")
+    CRITERIA[cls.name] = cls
+    return cls
+
+
+def get_criterion(criterion: str | type[Criterion] | Criterion | None = None, **settings: Any) -> Criterion:
+    """A criterion by name, class or instance, built with `settings`.
+
+    Parameters
+    ----------
+    criterion : str, Criterion subclass or instance, optional
+        Default ``"unloading"``.
+    **settings
+        Its fields (``limit``, ``reference``, ``level``, ...); None values are left at
+        their defaults.
+
+    Returns
+    -------
+    Criterion
+
+    Raises
+    ------
+    InputError
+        An unknown name (the valid ones listed) or a setting it does not have.
+
+    Examples
+    --------
+    >>> get_criterion("twist", limit=0.5)
+    TwistUnloading(limit=0.5, reference='axle', body_per_mille=None, bogie_per_mille=None)
+    """
+    settings = {k: v for k, v in settings.items() if v is not None}
+    if isinstance(criterion, Criterion):
+        return dataclasses.replace(criterion, **settings) if settings else criterion
+    if criterion is None:
+        criterion = "unloading"
+    if isinstance(criterion, str):
+        if criterion not in CRITERIA:
+            raise InputError("criterion", f"one of {', '.join(sorted(CRITERIA))}, got {criterion!r}")
+        cls = CRITERIA[criterion]
+    else:
+        cls = criterion
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(settings) - names)
+    if unknown:
+        raise InputError(f"criterion.{unknown[0]}", f"the {cls.name} criterion has no such setting ({', '.join(sorted(names))})")
+    return cls(**settings)
+
+
+@register
 @dataclass(frozen=True)
-class Unloading:
-    """EN 14363 wheel unloading ``dQ/Q0 = (Q0 - Qmin)/Q0``, limit 0.6.
+class Unloading(Criterion):
+    """EN 14363 wheel unloading ``dQ/Q0 = (Q0 - Qmin)/Q0``, limit 0.6, over a response.
 
     Parameters
     ----------
@@ -80,45 +204,32 @@ class Unloading:
     >>> ex = WheelLoadExtremes(("1L", "1R"), np.array([[0.0, 0.75], [0.0, -0.75]]),
     ...     np.array([[40e3, 60e3]]), np.array([[20e3, 30e3]]), np.array([[50e3, 70e3]]),
     ...     np.array([[3, 4]]), np.array([[1, 2]]))
-    >>> Unloading(reference="wheel").per_wheel(ex)[0].tolist()
+    >>> Unloading(reference="wheel").judge(ex)[0].tolist()
     [[0.5, 0.5]]
-    >>> Unloading().per_wheel(ex)[0].tolist()      # the wheelset mean, 50 kN
+    >>> Unloading().judge(ex)[0].tolist()      # the wheelset mean, 50 kN
     [[0.6, 0.4]]
     """
 
-    limit: float = UNLOADING_LIMIT
-    reference: Reference = Q0_REFERENCE
-    name: str = "unloading"
-    label: str = "dQ/Q0"
+    name: ClassVar[str] = "unloading"
+    label: ClassVar[str] = "dQ/Q0"
+    route: ClassVar[Route] = "time"
 
-    def per_wheel(self, extremes: WheelLoadExtremes) -> tuple[np.ndarray, np.ndarray]:
+    def judge(self, figures: WheelLoadExtremes) -> tuple[np.ndarray, np.ndarray]:
         """dQ/Q0 of every wheel, at the time of its smallest load.
 
         Parameters
         ----------
-        extremes : WheelLoadExtremes
+        figures : WheelLoadExtremes
 
         Returns
         -------
         value, where : ndarray (B, n_wheels)
         """
-        Q0 = self.reference_load(extremes)
-        return (Q0 - extremes.min_load) / Q0, extremes.argmin
-
-    def reference_load(self, extremes: WheelLoadExtremes) -> np.ndarray:
-        """Q0 of the ratio, (B, n_wheels).
-
-        Parameters
-        ----------
-        extremes : WheelLoadExtremes
-
-        Returns
-        -------
-        ndarray
-        """
-        return extremes.reference_load(self.reference)
+        Q0 = self.reference_load(figures)
+        return (Q0 - figures.min_load) / Q0, figures.argmin
 
 
+@register
 @dataclass(frozen=True)
 class TwistUnloading(Unloading):
     """dQ/Q0 in the EN 14363 twist test: the vehicle standing on a twisted track
@@ -132,78 +243,59 @@ class TwistUnloading(Unloading):
         The twists; default the limit twists of the vehicle's bases.
     """
 
-    name: str = "twist"
-    label: str = "dQ/Q0 (twist test)"
+    name: ClassVar[str] = "twist"
+    label: ClassVar[str] = "dQ/Q0 (twist test)"
+    route: ClassVar[Route] = "static"
+
     body_per_mille: float | None = None
     bogie_per_mille: float | None = None
 
-    def static_extremes(self, top, values: np.ndarray) -> WheelLoadExtremes:
-        """The level and twisted static loads of a batch of variants.
 
-        Parameters
-        ----------
-        top : Topology
-        values : ndarray (B, P)
-
-        Returns
-        -------
-        WheelLoadExtremes
-        """
-        from asymdyn.vehicle.analysis.twist import twisted_extremes
-
-        return twisted_extremes(top, values, self.body_per_mille, self.bogie_per_mille)
-
-
-#: The criteria by name, for ``asymmetry --criterion``; each is built as ``cls(limit=..., reference=...)``.
-#: One with a ``static_extremes(top, values)`` method is evaluated without a scenario.
+@register
 @dataclass(frozen=True)
-class RandomUnloading(Unloading):
+class RandomUnloading(Criterion):
     """The rate of reaching the unloading level on random track, per km: safe while at or
     below the risk (``limit``); through the response spectrum, no time simulation
-    (:mod:`asymdyn.vehicle.analysis.spectral`).
+    (:mod:`asymdyn.vehicle.analysis.spectral`): Rice's rate of ``Q <= (1 - level) Q0``.
 
     Parameters
     ----------
     limit : float
         The risk: exceedances of the level per km.
+    reference : {"axle", "wheel"}
     level : float
         The dQ/Q0 whose exceedance is counted (EN 14363's 0.6).
-    reference : {"axle", "wheel"}
+
+    Examples
+    --------
+    >>> sp = LoadSpectra(("1L",), np.array([[0.0, 0.75]]), np.array([[50e3]]), np.array([[1e8]]),
+    ...     np.array([[(2 * np.pi) ** 2 * 1e8]]), np.array([[0.0]]), speed=50.0)
+    >>> rate, _ = RandomUnloading(limit=1e-4).judge(sp)   # nu0 = 1 Hz, 3 sigma from the level
+    >>> round(float(rate[0, 0]), 3)  # per km: 20 s of running at 50 m/s
+    0.222
     """
 
-    name: str = "random"
-    label: str = "exceedances of the unloading level per km"
+    name: ClassVar[str] = "random"
+    label: ClassVar[str] = "exceedances of the unloading level per km"
+    route: ClassVar[Route] = "spectral"
+
     level: float = UNLOADING_LIMIT
 
-    def spectral_rates(self, top, values: np.ndarray, scenario, supports_x: np.ndarray, unsprung: bool, f):
-        """The exceedance rate per km of every variant's wheels, and their static loads.
+    def judge(self, figures: LoadSpectra) -> tuple[np.ndarray, np.ndarray]:
+        """The exceedance rate per km of every variant's wheels (no sample: a rate).
 
         Parameters
         ----------
-        top : Topology
-        values : ndarray (B, P)
-        scenario : Scenario
-            Random profiles.
-        supports_x : ndarray (n_supports,)
-        unsprung : bool
-        f : ndarray (F,)
-            The frequency grid, Hz.
+        figures : LoadSpectra
 
         Returns
         -------
-        rate, static : ndarray (B, n_wheels)
-            Per km; N.
+        value, where : ndarray (B, n_wheels)
+            Per km; zeros.
         """
-        from asymdyn.vehicle.analysis.batch import wheel_load_spectra
-        from asymdyn.vehicle.analysis.spectral import gaussian_figures
-
-        Qs, G = wheel_load_spectra(top, values, supports_x, scenario.speed, f, scenario.left.cross_spectrum, unsprung)
-        Q0 = axle_mean(Qs, axle_groups(top.positions)) if self.reference == "axle" else Qs
-        g = gaussian_figures(f, G, Qs, Q0, self.level, scenario.speed, 1e3)
-        return g["rate"] / scenario.speed * 1e3, Qs
-
-
-CRITERIA: dict[str, type] = {"unloading": Unloading, "twist": TwistUnloading, "random": RandomUnloading}
+        Q0 = self.reference_load(figures)
+        rate = rice_rate(figures.m0, figures.m2, figures.static_load - (1 - self.level) * Q0)
+        return rate / figures.speed * 1e3, np.zeros(rate.shape, dtype=int)
 
 
 def is_safe(value: npt.ArrayLike, limit: float, contact_lost: npt.ArrayLike) -> np.ndarray:

@@ -58,6 +58,102 @@ def axle_mean(Q0: np.ndarray, axle: np.ndarray) -> np.ndarray:
     return (Q0 @ onehot / onehot.sum(axis=0)) @ onehot.T
 
 
+def reference_load(static: np.ndarray, positions: np.ndarray, reference: Reference) -> np.ndarray:
+    """Q0 of a ratio -- the one place the choice is made: the wheel's own static load, or
+    the mean of its wheelset's (EN 14363; the static imbalance of an off-centre load then
+    counts as unloading).
+
+    Parameters
+    ----------
+    static : ndarray (..., n_wheels)
+        Static loads, N.
+    positions : ndarray (n_wheels, 2)
+        (X, Y) of the wheels: wheels at one X share a wheelset.
+    reference : {"wheel", "axle"}
+
+    Returns
+    -------
+    ndarray (..., n_wheels)
+
+    Examples
+    --------
+    >>> xy = np.array([[0.0, 0.75], [0.0, -0.75]])
+    >>> reference_load(np.array([40e3, 60e3]), xy, "axle").tolist()
+    [50000.0, 50000.0]
+    >>> reference_load(np.array([40e3, 60e3]), xy, "wheel").tolist()
+    [40000.0, 60000.0]
+    """
+    static = np.asarray(static, dtype=float)
+    if reference == "wheel":
+        return static
+    return axle_mean(static, axle_groups(np.asarray(positions)))
+
+
+def rice_rate(m0: np.ndarray, m2: np.ndarray, distance: np.ndarray) -> np.ndarray:
+    """Rice's mean rate at which a stationary Gaussian process reaches a level
+    ``distance`` below (or above) its mean: ``nu0 exp(-a^2 / (2 m0))``, ``nu0 =
+    sqrt(m2/m0) / (2 pi)`` (S. O. Rice, Mathematical analysis of random noise, 1944-45).
+
+    Parameters
+    ----------
+    m0, m2 : ndarray
+        Spectral moments of the process (variance, and of its rate).
+    distance : ndarray
+        How far the level lies from the mean, in the process's units.
+
+    Returns
+    -------
+    ndarray
+        Crossings per second.
+
+    Examples
+    --------
+    >>> round(float(rice_rate(np.array(1.0), np.array((2 * np.pi) ** 2), np.array(0.0))), 12)  # nu0 = 1 Hz
+    1.0
+    """
+    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
+    return nu0 * np.exp(-(distance**2) / (2 * m0))
+
+
+@dataclass(frozen=True)
+class LoadSpectra:
+    """Per variant (leading axis) and wheel: the static load Q_s and the spectral moments
+    of the Gaussian dynamic part ``Q - Q_s`` -- what the spectral route gives a criterion.
+
+    Attributes
+    ----------
+    wheels : tuple of str
+    positions : ndarray (n_wheels, 2)
+    static_load : ndarray (B, n_wheels)
+        N.
+    m0, m2, m4 : ndarray (B, n_wheels)
+        ``integral (2 pi f)^j G(f) df``: N^2, N^2/s^2, N^2/s^4.
+    speed : float
+        m/s, to turn rates per second into rates per km.
+    """
+
+    wheels: tuple[str, ...]
+    positions: np.ndarray
+    static_load: np.ndarray
+    m0: np.ndarray
+    m2: np.ndarray
+    m4: np.ndarray
+    speed: float
+
+    def reference_load(self, reference: Reference) -> np.ndarray:
+        """Q0 of a ratio (:func:`reference_load`).
+
+        Parameters
+        ----------
+        reference : {"wheel", "axle"}
+
+        Returns
+        -------
+        ndarray (B, n_wheels)
+        """
+        return reference_load(self.static_load, self.positions, reference)
+
+
 @dataclass(frozen=True)
 class WheelLoadExtremes:
     """Per variant (leading axis, B = 1 for one response) and wheel: the static load Q0,
@@ -122,9 +218,7 @@ class WheelLoadExtremes:
         -------
         ndarray (B, n_wheels)
         """
-        if reference == "wheel":
-            return self.static_load
-        return axle_mean(self.static_load, axle_groups(self.positions))
+        return reference_load(self.static_load, self.positions, reference)
 
     @property
     def contact_lost(self) -> np.ndarray:

@@ -4,13 +4,12 @@ seed, serially or one seed a Dask task, the figures averaged with their standard
 
 from __future__ import annotations
 
-from typing import cast
-
 import numpy as np
 
+from asymdyn.defaults import MONTE_CARLO_SETTLE_S
+from asymdyn.parallel import dask_session
 from asymdyn.vehicle.analysis.spectral import QUANTILE, MonteCarloEstimate, check_random
-from asymdyn.vehicle.safety.criteria import Unloading
-from asymdyn.vehicle.safety.loads import Reference
+from asymdyn.vehicle.safety.criteria import get_criterion
 
 
 def monte_carlo(
@@ -18,7 +17,7 @@ def monte_carlo(
     scenario,
     seeds,
     duration: float,
-    settle: float = 5.0,
+    settle: float = MONTE_CARLO_SETTLE_S,
     limit: float | None = None,
     reference: str | None = None,
     unsprung: bool = True,
@@ -54,18 +53,11 @@ def monte_carlo(
     """
     check_random(scenario)
     seeds = [int(s) for s in seeds]  # a generator would be spent by the first use
-    crit = Unloading(limit=0.6 if limit is None else limit, reference=cast(Reference, reference or "axle"))
+    crit = get_criterion("unloading", limit=limit, reference=reference)
     args = (vehicle, scenario, duration, settle, crit.limit, crit.reference, unsprung)
     if workers or scheduler:
-        from asymdyn.parallel import dask_client
-
-        client, cluster = dask_client(workers, scheduler)
-        try:
+        with dask_session(workers, scheduler) as client:
             runs = client.gather(client.map(seed_figures, seeds, *[[a] * len(seeds) for a in args]))
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
     else:
         runs = [seed_figures(seed, *args) for seed in seeds]
     seconds = sum(r["seconds"] for r in runs)

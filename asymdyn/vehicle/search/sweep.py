@@ -16,6 +16,7 @@ import json
 import os
 import pickle
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -25,17 +26,9 @@ import pyarrow.parquet as pq
 from asymdyn.defaults import SWEEP_CHUNK
 from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
-from asymdyn.parallel import dask_client
-from asymdyn.vehicle.safety.criteria import Criterion, Unloading
+from asymdyn.parallel import dask_session
+from asymdyn.vehicle.safety.criteria import Criterion, get_criterion
 from asymdyn.vehicle.search.asymmetry import ParameterSpace, VariantTable, evaluate
-
-
-def _criterion_key(criterion: Criterion) -> list:
-    """What of a criterion changes the table's figures (its limit does not)."""
-    key = [criterion.name, getattr(criterion, "reference", "")]
-    if hasattr(criterion, "level"):  # the random criterion: the dQ/Q0 level its rates count
-        key.append(criterion.level)
-    return key
 
 
 def fingerprint(space: ParameterSpace, paths, values: np.ndarray, criterion: Criterion) -> str:
@@ -56,7 +49,7 @@ def fingerprint(space: ParameterSpace, paths, values: np.ndarray, criterion: Cri
     h = hashlib.sha256()
     h.update(space.vehicle.model_dump_json().encode())
     h.update(pickle.dumps(space.scenario.model_dump(mode="json")))
-    key = [list(paths), *_criterion_key(criterion), space.unsprung]
+    key = [list(paths), *criterion.key(), space.unsprung]
     if space.contact != "bilateral":  # bilateral fingerprints stay those of earlier stores
         key.append(space.contact)
     h.update(json.dumps(key).encode())
@@ -97,7 +90,7 @@ def _done(store: Path, fp: str) -> dict[int, pa.Table]:
             continue
         meta = {k.decode(): json.loads(v) for k, v in (t.schema.metadata or {}).items()}
         if meta.get("fingerprint") != fp:
-            raise InputError("--resume", f"{f} was written for other inputs (vehicle, scenario or variants differ)")
+            raise InputError("resume", f"{f} was written for other inputs (vehicle, scenario or variants differ)")
         parts[int(t.column("variant")[0].as_py())] = t
     return parts
 
@@ -112,7 +105,7 @@ def run_sweep(
     scheduler: str | None = None,
     criterion: Criterion | None = None,
     chunk: int = SWEEP_CHUNK,
-    progress: bool = True,
+    progress: Callable[[int, int], None] | None = None,
 ) -> VariantTable:
     """Evaluate every variant, chunk by chunk, storing each chunk as it finishes.
 
@@ -133,14 +126,16 @@ def run_sweep(
         Default :class:`~asymdyn.vehicle.safety.criteria.Unloading`.
     chunk : int
         Variants per stored part.
-    progress : bool
-        Show a progress bar on stderr.
+    progress : callable(done, total), optional
+        Called with the variants done so far (those of a resumed store included) and
+        their total, at the start and after every chunk (the command line draws its bar
+        from it).
 
     Returns
     -------
     VariantTable
     """
-    criterion = criterion or Unloading()
+    criterion = get_criterion(criterion)
     paths = tuple(paths)
     for p in paths:
         space.check(p)
@@ -151,7 +146,7 @@ def run_sweep(
         "fingerprint": fp,
         "paths": list(paths),
         "criterion": criterion.name,
-        "reference": getattr(criterion, "reference", ""),
+        "reference": criterion.reference,
         "vehicle": space.vehicle.name,
         "unsprung_inertia": space.unsprung,
         "contact": space.contact,
@@ -161,32 +156,32 @@ def run_sweep(
     if store is not None:
         store = Path(store)
         if store.exists() and any(store.glob("part-*.parquet")) and not resume:
-            raise InputError("--out", f"{store} already holds a sweep: add --resume to continue it, or remove it")
+            raise InputError("store", f"{store} already holds a sweep: resume it, or remove it")
         store.mkdir(parents=True, exist_ok=True)
         stored = _done(store, fp) if resume else {}
     starts = [k for k in range(0, B, chunk) if k not in stored]
     done_before = sum(t.num_rows for t in stored.values())
     results = {k: _table_columns(t) for k, t in stored.items()}
 
-    bar = _Progress(B, done_before) if progress else None
+    done = done_before
+    if progress:
+        progress(done, B)
     try:
         for k, cols in _compute(space, paths, values, starts, chunk, workers, scheduler, criterion):
             ids = np.arange(k, min(k + chunk, B))
             if store is not None:
                 _write_part(store, ids, cols, meta)
             results[k] = cols
-            if bar:
-                bar.advance(len(ids))
+            done += len(ids)
+            if progress:
+                progress(done, B)
     except KeyboardInterrupt:
         n = sum(len(c["worst_ratio"]) for c in results.values())
         raise InputError(
             "sweep",
             f"interrupted after {n} of {B} variants"
-            + (f"; they are stored in {store}: rerun with --resume" if store else ""),
+            + (f"; they are stored in {store}: resume the sweep to continue" if store else ""),
         ) from None
-    finally:
-        if bar:
-            bar.close()
     order = sorted(results)
     cols = {key: np.concatenate([np.asarray(results[k][key]) for k in order]) for key in results[order[0]]}
     return VariantTable.from_columns(paths, cols)
@@ -203,10 +198,9 @@ def _compute(space, paths, values, starts, chunk, workers, scheduler, criterion)
         for k in starts:
             yield k, evaluate(space, paths, values[k : k + chunk], criterion=criterion).columns()
         return
-    client, cluster = dask_client(workers, scheduler)
-    try:
-        from distributed import as_completed
+    from distributed import as_completed
 
+    with dask_session(workers, scheduler) as client:
         vehicle, scenario = client.scatter([space.vehicle, space.scenario], broadcast=True)
         futures = {
             client.submit(
@@ -224,36 +218,3 @@ def _compute(space, paths, values, starts, chunk, workers, scheduler, criterion)
         }
         for fut in as_completed(futures):
             yield futures[fut], fut.result()
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-
-
-class _Progress:
-    """Variants done, rate and time left, on stderr (rich)."""
-
-    def __init__(self, total: int, done: int):
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
-        self.p = Progress(
-            TextColumn("variants"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[rate]}"),
-            TimeRemainingColumn(),
-            transient=True,
-        )
-        self.p.start()
-        self.task = self.p.add_task("sweep", total=total, completed=done, rate="")
-        import time
-
-        self.t0, self.time, self.n = time.perf_counter(), time, 0
-
-    def advance(self, n: int) -> None:
-        self.n += n
-        dt = self.time.perf_counter() - self.t0
-        self.p.update(self.task, advance=n, rate=f"{self.n / dt:,.0f}/s" if dt > 0 else "")
-
-    def close(self) -> None:
-        self.p.stop()

@@ -163,7 +163,7 @@ def test_a_tcp_server_that_is_not_dask_is_a_clear_error(space, greeting):
     th.start()
     t0 = time.perf_counter()
     try:
-        with pytest.raises(InputError, match="--scheduler"):
+        with pytest.raises(InputError, match="^scheduler: "):
             run_sweep(
                 space, PATHS, map_grid((-0.1, 0.1), (0.9, 1.1), 2), scheduler=f"tcp://127.0.0.1:{port}", progress=False
             )

@@ -1,0 +1,258 @@
+"""The routes by which a search evaluates variants, and :func:`evaluate`, which looks a
+criterion's route up (:attr:`Criterion.route <asymdyn.vehicle.safety.criteria.Criterion.route>`)
+in :data:`ROUTES` -- a registry, never a probe of what the criterion can do:
+
+- ``"time"``: each variant's response over the scenario, batched
+  (:func:`asymdyn.vehicle.analysis.batch.wheel_load_extremes`): the wheel-load extremes;
+- ``"static"``: the vehicle standing on the EN 14363 twisted track, a static solve per
+  variant (:func:`asymdyn.vehicle.analysis.twist.twisted_extremes`, the criterion's
+  settings as its twists): the level and twisted loads as extremes;
+- ``"spectral"``: each variant's wheel-load spectra on the random scenario, batched
+  (:func:`asymdyn.vehicle.analysis.batch.wheel_load_spectra`): their spectral moments.
+
+A route computes figures; the criterion judges them (:meth:`Criterion.judge`); the
+:class:`~asymdyn.vehicle.search.variants.FigureRecorder` keeps the worst wheel of every
+variant. Passes run on a thread per core: LAPACK, BLAS and the compiled recursions
+release the GIL; the figures are taken in order.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from asymdyn.defaults import BATCH_SUB, SPECTRAL_BATCH
+from asymdyn.errors import InputError
+from asymdyn.vehicle.analysis.batch import wheel_load_extremes, wheel_load_spectra
+from asymdyn.vehicle.analysis.spectral import check_random, frequency_grid, spectral_moments
+from asymdyn.vehicle.analysis.twist import twisted_extremes
+from asymdyn.vehicle.assemble import assemble
+from asymdyn.vehicle.safety.criteria import Criterion, get_criterion
+from asymdyn.vehicle.safety.loads import LoadSpectra
+from asymdyn.vehicle.search.variants import (
+    FigureRecorder,
+    ParameterSpace,
+    VariantTable,
+    input_groups,
+    support_position_columns,
+)
+from asymdyn.vehicle.track.inputs import support_accelerations, support_inputs
+from asymdyn.vehicle.track.scenario import with_extent
+
+
+@dataclass(frozen=True)
+class Variants:
+    """The variants of one evaluation, as the routes read them.
+
+    Attributes
+    ----------
+    paths : tuple of str
+    values : ndarray (B, k)
+        Their values of `paths`.
+    vehicle_values : ndarray (B, P)
+        Every vehicle number of each variant.
+    reasons : ndarray of str (B,)
+        Why a variant is invalid, '' when it is valid.
+    scenario_columns : list of int
+        The columns of `values` that belong to the scenario.
+    """
+
+    paths: tuple[str, ...]
+    values: np.ndarray
+    vehicle_values: np.ndarray
+    reasons: np.ndarray
+    scenario_columns: list[int]
+
+    @property
+    def valid(self) -> np.ndarray:
+        """The rows of the valid variants."""
+        return np.nonzero(self.reasons == "")[0]
+
+    def table(self, recorder: FigureRecorder) -> VariantTable:
+        """The recorder's table of these variants.
+
+        Parameters
+        ----------
+        recorder : FigureRecorder
+
+        Returns
+        -------
+        VariantTable
+        """
+        return recorder.table(self.paths, self.values, self.reasons, len(self.valid))
+
+
+def _groups(space: ParameterSpace, var: Variants):
+    """(scenario of the group, support positions, rows) per set of support inputs."""
+    positions = var.vehicle_values[:, support_position_columns(space)]  # (B, n_supports, 2)
+    cols = var.scenario_columns
+    for (key, _), members in input_groups(var.values, var.valid, cols, positions).items():
+        sc = space.scenario_for([var.paths[j] for j in cols], key) if cols else space.scenario
+        yield sc, positions[members[0]], np.array(members)
+
+
+def _passes(members: np.ndarray, size: int) -> list[np.ndarray]:
+    return [members[k0 : k0 + size] for k0 in range(0, len(members), size)]
+
+
+def time_route(space: ParameterSpace, criterion: Criterion, var: Variants, progress, threads: int) -> VariantTable:
+    """Wheel-load extremes of every variant's response over its scenario, judged.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+    criterion : Criterion
+    var : Variants
+    progress : callable(int) or None
+    threads : int
+
+    Returns
+    -------
+    VariantTable
+    """
+    top, base = space.top, space.scenario
+    X = np.array([s.at[0] for s in top.supports])
+    speeds = var.values[:, var.paths.index("speed")] if "speed" in var.paths else np.array([base.speed])
+    v_min = float(np.min(speeds[speeds > 0])) if np.any(speeds > 0) else float(base.speed)
+    t = base.times(X.min(), v_min)
+    rec = FigureRecorder(var.values.shape[0], progress, space.contact)
+    for sc, pos, members in _groups(space, var):
+        sc = with_extent(sc, X.min() - 1.0, sc.speed * t[-1] + X.max() + 1.0)
+        supports = [s.__class__(s.name, (float(p[0]), float(p[1])), s.wheel) for s, p in zip(top.supports, pos)]
+        h, hd, _ = support_inputs(sc, supports, t)
+        hdd = support_accelerations(sc, supports, t)[None] if space.unsprung and top.vehicle.wheels else None
+
+        def run(idx, h=h, hd=hd, hdd=hdd):
+            return wheel_load_extremes(top, var.vehicle_values[idx], h[None], hd[None], base.dt, hdd=hdd)
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            passes = _passes(members, BATCH_SUB)
+            for idx, ex in zip(passes, pool.map(run, passes)):
+                rec.add(idx, ex, criterion, t, sc.speed)
+    return var.table(rec)
+
+
+def static_route(space: ParameterSpace, criterion: Criterion, var: Variants, progress, threads: int) -> VariantTable:
+    """Static loads of every variant on level and twisted track (its settings: the twists), judged.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+    criterion : Criterion
+    var : Variants
+    progress : callable(int) or None
+    threads : int
+        Unused: a static solve is light, done in large passes.
+
+    Returns
+    -------
+    VariantTable
+    """
+    rec = FigureRecorder(var.values.shape[0], progress, space.contact)
+    for idx in _passes(var.valid, 64 * BATCH_SUB):
+        ex = twisted_extremes(space.top, var.vehicle_values[idx], **criterion.settings())
+        rec.add(idx, ex, criterion, np.zeros(1), 0.0)  # standing still: time 0, the worst wheel's own place
+    return var.table(rec)
+
+
+def spectral_route(space: ParameterSpace, criterion: Criterion, var: Variants, progress, threads: int) -> VariantTable:
+    """Spectral moments of every variant's wheel loads on the random scenario, judged.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+    criterion : Criterion
+    var : Variants
+    progress : callable(int) or None
+    threads : int
+
+    Returns
+    -------
+    VariantTable
+    """
+    top = space.top
+    rec = FigureRecorder(var.values.shape[0], progress, space.contact)
+    system = assemble(top.vehicle)
+    for sc, pos, members in _groups(space, var):
+        check_random(sc)
+        f = frequency_grid(system, sc)
+        x = pos[:, 0]
+
+        def run(idx, sc=sc, f=f, x=x):
+            Qs, G = wheel_load_spectra(top, var.vehicle_values[idx], x, sc.speed, f, sc.left.cross_spectrum, space.unsprung)
+            m0, m2, m4 = spectral_moments(f, G)
+            return LoadSpectra(top.wheels, top.positions, Qs, m0, m2, m4, float(sc.speed))
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            passes = _passes(members, SPECTRAL_BATCH)
+            for idx, spectra in zip(passes, pool.map(run, passes)):
+                rec.add(idx, spectra, criterion)
+    return var.table(rec)
+
+
+Route = Callable[[ParameterSpace, Criterion, Variants, object, int], VariantTable]
+
+#: The engines by route name (:data:`asymdyn.vehicle.safety.criteria.ROUTE_NAMES`).
+ROUTES: dict[str, Route] = {"time": time_route, "static": static_route, "spectral": spectral_route}
+
+
+def evaluate(
+    space: ParameterSpace,
+    paths,
+    values,
+    progress=None,
+    criterion: Criterion | str | None = None,
+    threads: int | None = None,
+) -> VariantTable:
+    """Worst figure of the criterion, worst wheel, its minimum load and contact of each variant.
+
+    Parameters
+    ----------
+    space : ParameterSpace
+    paths : sequence of str
+    values : array_like (B, len(paths))
+    progress : callable(int), optional
+        Called with the number of variants just finished.
+    criterion : Criterion or str, optional
+        Default :class:`~asymdyn.vehicle.safety.criteria.Unloading` (dQ/Q0, the default Q0 reference).
+    threads : int, optional
+        Threads the passes run on (default: the cores this process may use; a Dask
+        worker passes 1).
+
+    Returns
+    -------
+    VariantTable
+
+    Examples
+    --------
+    >>> from asymdyn import preset
+    >>> from asymdyn.vehicle.track.scenarios import builtin_scenario
+    >>> space = ParameterSpace(preset("paper-9dof-asymmetric"), builtin_scenario("bump-left"))
+    >>> table = evaluate(space, ["bodies.body.cog.y"], [[0.0], [0.12], [0.3]], criterion="twist")
+    >>> [round(float(r), 3) for r in table.worst_ratio]   # the twist test of each CoG offset
+    [0.172, 0.249, 0.369]
+    >>> from asymdyn.vehicle.analysis.twist import twist_test
+    >>> space.current("bodies.body.cog.y"), round(twist_test(space.vehicle).max_unloading_ratio, 3)  # one at a time
+    (0.12, 0.249)
+    """
+    criterion = get_criterion(criterion)
+    threads = threads or len(os.sched_getaffinity(0))
+    paths = tuple(paths)
+    for p in paths:
+        space.check(p)
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    vvals = space.vehicle_values(paths, values)
+    reasons = np.array(space.invalid(vvals, paths, values), dtype=object)
+    sc_cols = [j for j, p in enumerate(paths) if p in space.scenario_paths or p == "excitation.lr_ratio"]
+    if sc_cols and not criterion.needs_scenario:
+        raise InputError(
+            "path",
+            f"{paths[sc_cols[0]]} belongs to the scenario; the {criterion.name} criterion "
+            "is a static test with no scenario: vary the vehicle's numbers",
+        )
+    route = ROUTES[criterion.route]
+    return route(space, criterion, Variants(paths, values, vvals, reasons, sc_cols), progress, threads)
