@@ -31,3 +31,22 @@ def test_carrier_api_is_named_like_the_vehicle_api():
     doc = run.to_dict()
     assert abs(doc["final"]["V"][2] + 9.80665 * 0.5) < 1e-9  # V in E1: the body does not rotate
     np.testing.assert_allclose(carrier.initial_equations(c).acceleration, [0, 0, -9.80665, 0, 0, 0], atol=1e-12)
+
+
+def test_the_vehicle_api_names_every_stage_and_loads_on_first_use():
+    """asymdyn.vehicle's __all__ resolves, name by name, to the object its stage defines;
+    importing one stage does not load the search or the job (names load on first use)."""
+    import importlib
+    import subprocess
+    import sys
+
+    from asymdyn import vehicle
+
+    for name in vehicle.__all__:
+        module = importlib.import_module(vehicle.SOURCES[name])
+        assert getattr(vehicle, name) is getattr(module, name)
+    code = "import sys, asymdyn.vehicle.model; print(any(m.startswith('asymdyn.vehicle.search') for m in sys.modules))"
+    assert (
+        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+        == "False"
+    )

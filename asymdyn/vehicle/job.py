@@ -130,7 +130,9 @@ def main_job(
     else:
         second = ("secondary.lr_ratio", (0.25, 4.0))
     lo2, hi2 = sorted(second[1])
-    amap = asymmetry_map(space, cog_y.param, cog_y.range, second[0], (lo2, hi2), MAP_POINTS, criterion, progress=progress)
+    amap = asymmetry_map(
+        space, cog_y.param, cog_y.range, second[0], (lo2, hi2), MAP_POINTS, criterion, progress=progress
+    )
     random: RandomTrackStatistics | None = None
     random_ranges: tuple[PermissibleRange, ...] = ()
     if scenario.left.random and scenario.right is not None and scenario.right.random:
