@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from asymdyn.records import as_record
+
 
 @dataclass(frozen=True)
 class Weighting:
@@ -285,14 +287,7 @@ class PointComfort:
         -------
         dict
         """
-        return {
-            "point": self.point,
-            "a_rms_m_s2": self.a_rms,
-            "a_wk_m_s2": self.a_wk,
-            "a_wb_m_s2": self.a_wb,
-            "sperling_wz": self.sperling_wz,
-            "sperling_method": self.sperling_method,
-        }
+        return as_record(self, rename={"a_rms": "a_rms_m_s2", "a_wk": "a_wk_m_s2", "a_wb": "a_wb_m_s2"})
 
 
 def comfort_figures(names, a: np.ndarray, dt: float, random: bool = False) -> tuple[PointComfort, ...]:

@@ -53,6 +53,7 @@ from scipy.integrate import simpson
 from scipy.special import ndtri
 
 from asymdyn.errors import InputError
+from asymdyn.records import as_record
 from asymdyn.vehicle.safety.criteria import get_criterion
 from asymdyn.vehicle.safety.loads import reference_load, rice_rate
 
@@ -89,21 +90,7 @@ class WheelStatistics:
         -------
         dict
         """
-        return {
-            "name": self.name,
-            "at": list(self.at),
-            "static_load_n": self.static_load_n,
-            "reference_load_n": self.reference_load_n,
-            "sigma_n": self.sigma_n,
-            "sigma_rate_n_s": self.sigma_rate_n_s,
-            "bandwidth": self.bandwidth,
-            "upcrossing_rate_hz": self.upcrossing_rate_hz,
-            "exceedance_rate_hz": self.exceedance_rate_hz,
-            "exceedance_rate_per_km": self.exceedance_rate_per_km,
-            "probability_over_length": self.probability_over_length,
-            "expected_max_unloading_ratio": self.expected_max_unloading_ratio,
-            "q_99_85_n": self.q_99_85_n,
-        }
+        return as_record(self)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from asymdyn.defaults import GRAVITY
+from asymdyn.records import as_record
 from asymdyn.vehicle.assemble import System, assemble
 from asymdyn.vehicle.model import Vehicle
 
@@ -64,7 +65,7 @@ class StaticState:
             ``wheels, deflections, spring_forces_n, total_weight_n``.
         """
         return {
-            "wheels": [{"name": w.name, "at": list(w.at), "load_n": w.load_n} for w in self.wheels],
+            "wheels": [as_record(w) for w in self.wheels],
             "deflections": self.deflections,
             "spring_forces_n": self.spring_forces,
             "total_weight_n": self.total_weight_n,

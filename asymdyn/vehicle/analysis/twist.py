@@ -30,6 +30,7 @@ import numpy as np
 
 from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
+from asymdyn.records import as_record
 from asymdyn.vehicle.assemble import Support, ground_supports
 from asymdyn.vehicle.model import GROUND, Vehicle
 from asymdyn.vehicle.safety.criteria import is_safe
@@ -228,16 +229,7 @@ class TwistTest:
                 "body_base_m": self.body_base_m,
                 "bogie_base_m": self.bogie_base_m,
             },
-            "wheels": [
-                {
-                    "name": w.name,
-                    "at": list(w.at),
-                    "static_load_n": w.static_load_n,
-                    "twisted_load_n": w.twisted_load_n,
-                    "unloading_ratio": w.unloading_ratio,
-                }
-                for w in self.wheels
-            ],
+            "wheels": [as_record(w) for w in self.wheels],
             "max_unloading_ratio": self.max_unloading_ratio,
             "limit": self.limit,
             "reference": self.reference,

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from asymdyn.defaults import Q0_REFERENCE
+from asymdyn.records import as_record
 from asymdyn.vehicle.safety.criteria import Unloading, is_safe
 from asymdyn.vehicle.safety.loads import LoadTracker
 
@@ -107,22 +108,7 @@ class Assessment:
         dict
         """
         doc: dict[str, Any] = {
-            "wheels": [
-                {
-                    "name": w.name,
-                    "at": list(w.at),
-                    "static_load_n": w.static_load_n,
-                    "min_load_n": w.min_load_n,
-                    "max_load_n": w.max_load_n,
-                    "max_unloading_ratio": w.max_unloading_ratio,
-                    "t_worst_s": w.t_worst_s,
-                    "s_worst_m": w.s_worst_m,
-                    "contact_lost": w.contact_lost,
-                    "t_contact_lost_s": w.t_contact_lost_s,
-                    "reference_load_n": w.reference_load_n,
-                }
-                for w in self.wheels
-            ],
+            "wheels": [as_record(w) for w in self.wheels],
             "contact_lost": self.contact_lost,
             "max_unloading_ratio": self.max_unloading_ratio,
             "limit": self.limit,
