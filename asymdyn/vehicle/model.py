@@ -54,11 +54,12 @@ class Body(Frozen):
         for dof, inertia in (("phix", "Jx"), ("phiy", "Jy")):
             if dof in self.dofs and getattr(self, inertia) is None:
                 raise ValueError(f"{inertia} is required (> 0 kg*m^2) when {dof} is a coordinate")
-        if "phix" in self.dofs and "phiy" in self.dofs and abs(self.Dxy) >= math.sqrt(self.Jx * self.Jy):
-            raise ValueError(
-                f"inertia not positive definite: |Dxy| = {abs(self.Dxy):g} must be < sqrt(Jx*Jy) = "
-                f"{math.sqrt(self.Jx * self.Jy):g} kg*m^2"
-            )
+        if self.Jx is not None and self.Jy is not None and abs(self.Dxy) >= math.sqrt(self.Jx * self.Jy):
+            if "phix" in self.dofs and "phiy" in self.dofs:
+                raise ValueError(
+                    f"inertia not positive definite: |Dxy| = {abs(self.Dxy):g} must be < sqrt(Jx*Jy) = "
+                    f"{math.sqrt(self.Jx * self.Jy):g} kg*m^2"
+                )
         return self
 
     @property

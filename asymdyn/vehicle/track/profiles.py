@@ -502,6 +502,11 @@ class RandomProfile(Sampled):
         s, sides = _CACHE[key]
         return (s, *sides[self.side])
 
+    def _amplitudes(self, n, dn, band, phases) -> tuple[np.ndarray, np.ndarray]:
+        """The complex amplitudes of the left and right rails at wavenumbers `n` (each
+        spectrum family its own: one-sided amplitudes of its PSD, its coherence)."""
+        raise NotImplementedError(f"{type(self).__name__} must define _amplitudes()")
+
     def _grid(self):
         lo, hi = self.extent
         ds = self.wavelength_min / float(self.points_per_wavelength)
