@@ -1,11 +1,14 @@
 """asymdyn: dynamics of asymmetric rigid-body systems.
 
-Vehicles (seed 000): :func:`load_vehicle` -> :func:`assemble` -> :func:`modes`,
-:func:`static_state`; :func:`load_scenario` -> :func:`simulate` (``.dataset``,
-``.wheel_loads``, ``.assessment``). Carriers (seed 001): :mod:`asymdyn.carrier`,
+Vehicles, after *Analytic Solution of the Motion Equations of the Rolling Stock Chassis
+Incorporating the Effect of Asymmetry and Kinematics Excitation*: :func:`load_vehicle`
+-> :func:`assemble` -> :func:`modes`, :func:`static_state`; :func:`load_scenario` ->
+:func:`simulate` (``.dataset``, ``.wheel_loads``, ``.assessment``). Carriers, after
+*Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric
+Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987): :mod:`asymdyn.carrier`,
 :func:`load_carrier` -> ``carrier.assemble`` -> ``carrier.simulate``,
 ``carrier.programmed_rotation``. Every result has ``to_dict()``, the JSON of the
-command line. See ``asymdyn --help``.
+command line. See ``asymdyn --help`` and the ``docs/`` folder of the project.
 """
 
 from asymdyn import carrier

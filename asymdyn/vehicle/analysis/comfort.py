@@ -147,7 +147,7 @@ def sperling_factor(f: np.ndarray, direction: str = "vertical") -> np.ndarray:
     400/f^2 (5.9-20 Hz), 1 above 20 Hz; lateral 0.8 f^2 (f < 5.4 Hz), 650/f^2
     (5.4-26 Hz), 1 above.
 
-    Each direction's breaks are where its pieces meet (``../shared/REFERENCE.md``):
+    Each direction's breaks are where its pieces meet (``docs/references.md``):
     0.325 f^2 = 400/f^2 at 5.92 Hz and 400/f^2 = 1 at 20 Hz; 0.8 f^2 = 650/f^2 at
     5.34 Hz and 650/f^2 = 1 at 25.5 Hz -- the lateral ones are not the vertical ones.
 
@@ -216,7 +216,7 @@ def sperling_weighting(f: np.ndarray, direction: str = "vertical") -> np.ndarray
     """Sperling's frequency weighting B(f) of the spectral (RMS) form of Wz.
 
     ``B(f) = 0.588 sqrt[(1.911 f^2 + (0.25 f^2)^2) / ((1 - 0.277 f^2)^2 + (1.563 f - 0.0368 f^3)^2)]``,
-    lateral 1.25 times the vertical (source: ``../shared/REFERENCE.md``, "Sperling Wz", as
+    lateral 1.25 times the vertical (source: ``docs/references.md``, "Sperling Wz", as
     in the public codes comfpy ``calculate_Wz`` and janiex/SimulinkMatlab; not yet checked
     against the text of EN 12299 / UIC 513).
 

@@ -1,4 +1,7 @@
-"""The paper's analytic route (seed 000, eqs. 13-19), kept as an independent reference.
+"""The vehicle paper's analytic route (eqs. 13-27), kept as an independent reference.
+
+The paper: *Analytic Solution of the Motion Equations of the Rolling Stock Chassis
+Incorporating the Effect of Asymmetry and Kinematics Excitation* (``docs/references.md``).
 
 With zero initial conditions the Laplace transform turns the normalised equations
 ``(E + S) q'' + K q = F`` into ``[(E + S) p^2 + K] y(p) = F(p)`` (eq. 13). The

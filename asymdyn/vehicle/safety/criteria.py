@@ -182,7 +182,9 @@ def get_criterion(criterion: str | type[Criterion] | Criterion | None = None, **
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(settings) - names)
     if unknown:
-        raise InputError(f"criterion.{unknown[0]}", f"the {cls.name} criterion has no such setting ({', '.join(sorted(names))})")
+        raise InputError(
+            f"criterion.{unknown[0]}", f"the {cls.name} criterion has no such setting ({', '.join(sorted(names))})"
+        )
     return cls(**settings)
 
 

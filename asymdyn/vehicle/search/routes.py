@@ -183,7 +183,9 @@ def spectral_route(space: ParameterSpace, criterion: Criterion, var: Variants, p
         x = pos[:, 0]
 
         def run(idx, sc=sc, f=f, x=x):
-            Qs, G = wheel_load_spectra(top, var.vehicle_values[idx], x, sc.speed, f, sc.left.cross_spectrum, space.unsprung)
+            Qs, G = wheel_load_spectra(
+                top, var.vehicle_values[idx], x, sc.speed, f, sc.left.cross_spectrum, space.unsprung
+            )
             m0, m2, m4 = spectral_moments(f, G)
             return LoadSpectra(top.wheels, top.positions, Qs, m0, m2, m4, float(sc.speed))
 

@@ -407,5 +407,3 @@ def support_position_columns(space: ParameterSpace) -> np.ndarray:
         )
         cols.append([space.params.index(f"{group}.{link.name}.at.{a}") for a in "xy"])
     return np.array(cols, dtype=int)
-
-
