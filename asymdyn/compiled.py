@@ -161,7 +161,9 @@ def _profile_kernel():
 
 
 def carrier_rates(consts: tuple, y, phi, phid, phidd, out) -> None:
-    """The carrier's state derivative with every flywheel programmed (seed 001 eq. 8).
+    """The carrier's state derivative with every flywheel programmed: eq. 8 of
+    *Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric
+    Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987).
 
     The same equations as :func:`asymdyn.carrier.forward.accelerations` -- K1, M1, I, J
     and F1 (weights, buoyancy, mounts) at the state, solved for V' -- fused into one

@@ -18,7 +18,8 @@ import numpy as np
 
 from asymdyn.carrier import load_carrier
 from asymdyn.carrier.forward import simulate
-from asymdyn.carrier.inverse import Motion, programmed_rotation
+from asymdyn.carrier.inverse import programmed_rotation
+from asymdyn.carrier.motion import Motion
 from asymdyn.rigid.rotation import kinematic_matrices
 
 TABLE = Path(__file__).parents[1] / "examples" / "vibrating_table" / "table.toml"

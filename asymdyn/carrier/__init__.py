@@ -1,11 +1,14 @@
-"""Job B (seed 001): a carrier driven by unbalanced flywheels, optionally in an ideal fluid.
+"""Job B: a carrier driven by unbalanced flywheels, optionally in an ideal fluid, after
+*Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric
+Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987; "the carrier paper").
 
 Description -> assembled system -> analysis -> result, as for vehicles:
-:func:`load_carrier` (or :func:`carrier_from_dict`) gives a :class:`Carrier`;
-:func:`assemble` its :class:`CarrierSystem`; :func:`initial_equations` the seed's
-matrices at the initial state; :func:`simulate` a :class:`CarrierResponse`;
-:func:`programmed_rotation` (the inverse problem, with a :class:`Motion` from
-:func:`load_motion`) an :class:`InverseSolution`. Every result has ``to_dict()``.
+:func:`load_carrier` (or :func:`carrier_from_dict`) gives a :class:`Carrier`, and
+:func:`load_motion` a prescribed :class:`Motion` beside it; :func:`assemble` the
+carrier's :class:`CarrierSystem`; :func:`initial_equations` the paper's matrices at the
+initial state; :func:`simulate` a :class:`CarrierResponse`; :func:`programmed_rotation`
+(the inverse problem, for a :class:`Motion`) an :class:`InverseSolution`. Every result
+has ``to_dict()``.
 """
 
 from asymdyn.carrier.equations import (
@@ -20,8 +23,9 @@ from asymdyn.carrier.equations import (
     static_equilibrium,
 )
 from asymdyn.carrier.forward import CarrierResponse, simulate
-from asymdyn.carrier.inverse import InverseSolution, Motion, load_motion, programmed_rotation
+from asymdyn.carrier.inverse import InverseSolution, programmed_rotation
 from asymdyn.carrier.model import Carrier, carrier_from_dict, load_carrier
+from asymdyn.carrier.motion import Motion, load_motion
 
 __all__ = [
     "Carrier",

@@ -1,4 +1,6 @@
-"""The matrix ("screw") equations of the carrier (seed 001 eqs. 2-11, SPEC B.2).
+"""The matrix ("screw") equations of the carrier (SPEC B.2): eqs. 2-11 of *Equations of
+Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric Flywheels in an
+Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987), "the carrier paper".
 
     K1 = Theta1 + sum_p Lp Theta_p Lp^T + sum_s Ls Theta_s Ls^T + Lambda
     Z1 = K1 V + sum_s Ls Theta_s f_s phi_s',           f_s = (0, e1)
@@ -117,12 +119,12 @@ def assemble(carrier: Carrier) -> CarrierSystem:
     )
 
 
-def flywheel_frames(asm: CarrierSystem, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def flywheel_frames(system: CarrierSystem, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """C_s = C3(psi_s) C2(theta_s) C1(phi_s) in E1 and L_s = T [C_s]: (..., m, 3, 3), (..., m, 6, 6).
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     phi : array_like (..., m)
         Spin angles, rad.
 
@@ -133,13 +135,13 @@ def flywheel_frames(asm: CarrierSystem, phi: np.ndarray) -> tuple[np.ndarray, np
     Ls : ndarray (..., m, 6, 6)
         Its screw transform to E1.
     """
-    Cs = asm.fw_axis @ elementary(1, phi)  # float, or complex for complex-step derivatives
-    return Cs, screw_transform(asm.fw_origin, Cs)
+    Cs = system.fw_axis @ elementary(1, phi)  # float, or complex for complex-step derivatives
+    return Cs, screw_transform(system.fw_origin, Cs)
 
 
 @dataclass(frozen=True)
 class Equations:
-    """The seed-001 matrices at one state, or at a stack of states (leading axes)."""
+    """The carrier paper's matrices at one state, or at a stack of states (leading axes)."""
 
     K1: np.ndarray
     M1: np.ndarray
@@ -217,12 +219,12 @@ class GeneralizedForm:
     equations: Equations
 
 
-def external_screw(asm: CarrierSystem, position, C1, V, phi, Cs=None) -> np.ndarray:
+def external_screw(system: CarrierSystem, position, C1, V, phi, Cs=None) -> np.ndarray:
     """F1: weights, buoyancy and mount forces as one screw about O1 in E1 (stacks over states).
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     position : array_like (..., 3)
         O1 in E0, m.
     C1 : array_like (..., 3, 3)
@@ -241,26 +243,26 @@ def external_screw(asm: CarrierSystem, position, C1, V, phi, Cs=None) -> np.ndar
     """
     C1 = np.asarray(C1, dtype=float)
     V = np.asarray(V, dtype=float)
-    g1 = np.swapaxes(C1, -1, -2) @ asm.gravity  # (..., 3)
+    g1 = np.swapaxes(C1, -1, -2) @ system.gravity  # (..., 3)
     if Cs is None:
-        Cs, _ = flywheel_frames(asm, phi)
-    fw_cogs = asm.fw_origin + (Cs @ asm.fw_cog[..., None])[..., 0]  # (..., m, 3)
-    fixed = np.broadcast_to(asm.fixed_cogs, fw_cogs.shape[:-2] + asm.fixed_cogs.shape)
+        Cs, _ = flywheel_frames(system, phi)
+    fw_cogs = system.fw_origin + (Cs @ system.fw_cog[..., None])[..., 0]  # (..., m, 3)
+    fixed = np.broadcast_to(system.fixed_cogs, fw_cogs.shape[:-2] + system.fixed_cogs.shape)
     cogs = np.concatenate([fixed, fw_cogs], axis=-2)
-    masses = np.concatenate([asm.fixed_masses, asm.fw_mass])
+    masses = np.concatenate([system.fixed_masses, system.fw_mass])
     weight = g1[..., None, :] * masses[:, None]
     f = masses.sum() * g1
     n = cross(cogs, weight).sum(axis=-2)
-    if asm.buoyancy:
-        fb = -asm.buoyancy * g1
-        f, n = f + fb, n + cross(asm.buoyancy_center, fb)
-    if len(asm.mounts_at):
-        f1 = mount_forces(asm, position, C1, V) @ C1  # components in E1
-        f, n = f + f1.sum(axis=-2), n + cross(asm.mounts_at, f1).sum(axis=-2)
+    if system.buoyancy:
+        fb = -system.buoyancy * g1
+        f, n = f + fb, n + cross(system.buoyancy_center, fb)
+    if len(system.mounts_at):
+        f1 = mount_forces(system, position, C1, V) @ C1  # components in E1
+        f, n = f + f1.sum(axis=-2), n + cross(system.mounts_at, f1).sum(axis=-2)
     return np.concatenate([f, n], axis=-1)
 
 
-def mount_forces(asm: CarrierSystem, position, C1, V) -> np.ndarray:
+def mount_forces(system: CarrierSystem, position, C1, V) -> np.ndarray:
     """The force of every mount on the carrier, components in E0.
 
     A mount is unstressed at the reference pose; its spring acts on the displacement
@@ -268,7 +270,7 @@ def mount_forces(asm: CarrierSystem, position, C1, V) -> np.ndarray:
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     position : array_like (..., 3)
         O1 in E0, m.
     C1 : array_like (..., 3, 3)
@@ -281,20 +283,20 @@ def mount_forces(asm: CarrierSystem, position, C1, V) -> np.ndarray:
     ndarray (..., n_mounts, 3)
         N.
     """
-    a = asm.mounts_at
+    a = system.mounts_at
     C1T = np.swapaxes(np.asarray(C1, dtype=float), -1, -2)
     V = np.asarray(V, dtype=float)
     moved = np.asarray(position, dtype=float)[..., None, :] + a @ C1T - a
     vel = (V[..., None, :3] + cross(V[..., None, 3:], a)) @ C1T
-    return -asm.mounts_k * moved - asm.mounts_c * vel
+    return -system.mounts_k * moved - system.mounts_c * vel
 
 
-def screw_equations(asm: CarrierSystem, position, C1, V, phi, phid) -> Equations:
-    """K1, M1, I, J, F1 (seed eqs. 2-9) at one state, or at a stack of states at once.
+def screw_equations(system: CarrierSystem, position, C1, V, phi, phid) -> Equations:
+    """K1, M1, I, J, F1 (the paper's eqs. 2-9) at one state, or at a stack of states at once.
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     position : array_like (..., 3)
         O1 in E0, m.
     C1 : array_like (..., 3, 3)
@@ -310,10 +312,10 @@ def screw_equations(asm: CarrierSystem, position, C1, V, phi, phid) -> Equations
     """
     V = np.asarray(V, dtype=float)
     phid = np.asarray(phid, dtype=float)
-    Cs, Ls = flywheel_frames(asm, phi)
+    Cs, Ls = flywheel_frames(system, phi)
     LsT = np.swapaxes(Ls, -1, -2)
-    Th = asm.fw_theta
-    K1 = asm.Theta_fixed + asm.Lambda + (Ls @ Th @ LsT).sum(axis=-3)
+    Th = system.fw_theta
+    K1 = system.Theta_fixed + system.Lambda + (Ls @ Th @ LsT).sum(axis=-3)
     comm = E1_BLOCK @ Th - Th @ E1_BLOCK
     K1s = (Ls @ comm @ LsT * phid[..., None, None]).sum(axis=-3)
     Phi = force_cross(V)
@@ -323,17 +325,17 @@ def screw_equations(asm: CarrierSystem, position, C1, V, phi, phid) -> Equations
     I = np.swapaxes(LThF, -1, -2)
     dI = (Ls @ (E1_BLOCK @ ThF[..., None]))[..., 0] * phid[..., None]  # L_s [<e1>] Theta_s f_s phi_s'
     J = Phi @ I + np.swapaxes(dI, -1, -2)
-    F1 = external_screw(asm, position, C1, V, phi, Cs)
+    F1 = external_screw(system, position, C1, V, phi, Cs)
     Z1 = matvec(K1, V) + matvec(I, phid)
     return Equations(K1, M1, I, J, F1, V, K1s, Z1)
 
 
-def generalized_form(asm: CarrierSystem, q1, q1d, phi, phid) -> GeneralizedForm:
+def generalized_form(system: CarrierSystem, q1, q1d, phi, phid) -> GeneralizedForm:
     """Eq. 11 in q1 = (O1 in E0, three angles) at one state, or a stack of states.
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     q1, q1d : array_like (..., 6)
         Position and angles, and their rates.
     phi, phid : array_like (..., m)
@@ -343,20 +345,20 @@ def generalized_form(asm: CarrierSystem, q1, q1d, phi, phid) -> GeneralizedForm:
     -------
     GeneralizedForm
     """
-    name = asm.carrier.angles
+    name = system.carrier.angles
     q1, q1d = np.asarray(q1, dtype=float), np.asarray(q1d, dtype=float)
     A, D = kinematic_matrices(name, q1, q1d)
     C1 = orientation(name, q1[..., 3:])
-    eq = screw_equations(asm, q1[..., :3], C1, matvec(A, q1d), phi, phid)
+    eq = screw_equations(system, q1[..., :3], C1, matvec(A, q1d), phi, phid)
     return GeneralizedForm(eq.K1 @ A, eq.K1 @ D + eq.M1 @ A, A, D, eq)
 
 
-def momentum_in_inertial(asm: CarrierSystem, position, C1, Z1) -> np.ndarray:
+def momentum_in_inertial(system: CarrierSystem, position, C1, Z1) -> np.ndarray:
     """The total momentum screw about the inertial origin in E0: Z0 = L1 Z1.
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     position : array_like (..., 3)
         O1 in E0, m.
     C1 : array_like (..., 3, 3)
@@ -372,13 +374,13 @@ def momentum_in_inertial(asm: CarrierSystem, position, C1, Z1) -> np.ndarray:
     return matvec(screw_transform(position, C1), Z1)
 
 
-def static_equilibrium(asm: CarrierSystem, phi=None) -> np.ndarray:
+def static_equilibrium(system: CarrierSystem, phi=None) -> np.ndarray:
     """The pose q1 = (O1 in E0, angles) where the external screw vanishes at rest
     (weights and buoyancy held by the mounts), flywheels at angles `phi` (default the file's).
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     phi : array_like (m,), optional
         Flywheel angles.
 
@@ -391,14 +393,14 @@ def static_equilibrium(asm: CarrierSystem, phi=None) -> np.ndarray:
 
     from asymdyn.errors import InputError
 
-    phi = asm.carrier.spin_angle0 if phi is None else np.asarray(phi, dtype=float)
-    name = asm.carrier.angles
-    Cs, _ = flywheel_frames(asm, phi)
+    phi = system.carrier.spin_angle0 if phi is None else np.asarray(phi, dtype=float)
+    name = system.carrier.angles
+    Cs, _ = flywheel_frames(system, phi)
 
     def residual(q):
-        return external_screw(asm, q[:3], orientation(name, q[3:]), np.zeros(6), phi, Cs)
+        return external_screw(system, q[:3], orientation(name, q[3:]), np.zeros(6), phi, Cs)
 
-    q0 = np.concatenate([asm.carrier.initial.position, asm.carrier.initial.angles])
+    q0 = np.concatenate([system.carrier.initial.position, system.carrier.initial.angles])
     sol = least_squares(residual, q0, xtol=1e-15, ftol=1e-15, gtol=1e-15)
     if np.abs(sol.fun).max() > 1e-6 * max(1.0, np.abs(residual(q0)).max()):
         raise InputError("mounts", "no static equilibrium: the mounts do not hold the carrier in every direction")
@@ -406,7 +408,7 @@ def static_equilibrium(asm: CarrierSystem, phi=None) -> np.ndarray:
 
 
 def initial_equations(carrier: Carrier) -> StateEquations:
-    """The seed-001 matrices at the file's initial state, with each flywheel's programmed
+    """The carrier paper's matrices at the file's initial state, with each flywheel's programmed
     phi' and phi'' at t = 0 (a free flywheel: its initial rate, no acceleration).
 
     Parameters
@@ -425,11 +427,11 @@ def initial_equations(carrier: Carrier) -> StateEquations:
     >>> initial_equations(c).acceleration.round(5).tolist()   # free fall in standard gravity
     [0.0, 0.0, -9.80665, 0.0, 0.0, 0.0]
     """
-    asm = assemble(carrier)
+    system = assemble(carrier)
     _, phid, phidd = Programme(carrier)(0.0)
     rates = np.array([fw.spin.rate if fw.spin.kind == "free" else phid[i] for i, fw in enumerate(carrier.flywheels)])
     init = carrier.initial
     eq = screw_equations(
-        asm, init.position, orientation(carrier.angles, init.angles), init.velocity, carrier.spin_angle0, rates
+        system, init.position, orientation(carrier.angles, init.angles), init.velocity, carrier.spin_angle0, rates
     )
     return StateEquations(eq, rates, phidd)

@@ -2,8 +2,10 @@
 
 The orientation is carried as a unit quaternion, so no angle sequence's singularity
 can stop a run; angles are reported in the file's sequence afterwards. Integration by
-``scipy.integrate.solve_ivp`` (DOP853); the right-hand side is eq. 8 solved for dV/dt
-(with the spin equations of free flywheels appended).
+``scipy.integrate.solve_ivp`` (DOP853); the right-hand side is eq. 8 of *Equations of
+Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric Flywheels in an
+Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987) solved for dV/dt (with the spin
+equations of free flywheels appended).
 """
 
 from __future__ import annotations
@@ -151,12 +153,12 @@ class CarrierResponse:
         }
 
 
-def accelerations(asm, prog, t, y):
+def accelerations(system, prog, t, y):
     """dV/dt and the free flywheels' phi'' at a state y (ny,) or at states y (N, ny) at times t.
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     prog : Programme
         The flywheel programmes.
     t : float or ndarray (N,)
@@ -182,13 +184,13 @@ def accelerations(asm, prog, t, y):
     if nf:
         phi[..., prog.free] = y[..., 13 : 13 + nf]
         phid[..., prog.free] = y[..., 13 + nf : 13 + 2 * nf]
-    eq = screw_equations(asm, pos, C1, V, phi, phid)
+    eq = screw_equations(system, pos, C1, V, phi, phid)
     rhs = eq.F1 - matvec(eq.M1, V) - matvec(eq.J, phid)
     if not nf:
         return C1, eq, phi, phid, phidd, np.linalg.solve(eq.K1, (rhs - matvec(eq.I, phidd))[..., None])[..., 0]
     prog_idx, free_idx = np.nonzero(~prog.free)[0], np.nonzero(prog.free)[0]
     rhs = rhs - matvec(eq.I[..., prog_idx], phidd[..., prog_idx])
-    Cs, Ls = flywheel_frames(asm, phi)
+    Cs, Ls = flywheel_frames(system, phi)
     # spin equation of a free flywheel: f^T Theta_s (L_s^T V' + f phi'') =
     #   tau + f^T P_s + f^T Theta_s [<e1>] L_s^T V phi' - f^T Phi(V_s) Theta_s V_s
     shape = y.shape[:-1]
@@ -198,58 +200,58 @@ def accelerations(asm, prog, t, y):
     A[..., :6, 6:] = eq.I[..., free_idx]
     b[..., :6] = rhs
     for j, s in enumerate(free_idx):
-        Th = asm.fw_theta[s]
+        Th = system.fw_theta[s]
         LsT = np.swapaxes(Ls[..., s, :, :], -1, -2)
         Vs = matvec(LsT, V) + F_SPIN * phid[..., s, None]
-        gs = np.swapaxes(C1 @ Cs[..., s, :, :], -1, -2) @ asm.gravity
-        weight = cross(asm.fw_cog[s], asm.fw_mass[s] * gs)[..., 0]  # e1 . (c x m g)
+        gs = np.swapaxes(C1 @ Cs[..., s, :, :], -1, -2) @ system.gravity
+        weight = cross(system.fw_cog[s], system.fw_mass[s] * gs)[..., 0]  # e1 . (c x m g)
         gyro = (F_SPIN @ Th @ E1_BLOCK) @ LsT  # f^T Theta_s [<e1>] L_s^T
         A[..., 6 + j, :6] = eq.I[..., s]
         A[..., 6 + j, 6 + j] = F_SPIN @ Th @ F_SPIN
         momentum_rate = (force_cross(Vs) @ (Th @ Vs[..., None]))[..., 3, 0]  # f^T Phi(V_s) Theta_s V_s
         b[..., 6 + j] = (
-            asm.carrier.flywheels[s].spin.torque + weight + (gyro * V).sum(-1) * phid[..., s] - momentum_rate
+            system.carrier.flywheels[s].spin.torque + weight + (gyro * V).sum(-1) * phid[..., s] - momentum_rate
         )
     sol = np.linalg.solve(A, b[..., None])[..., 0]
     phidd[..., free_idx] = sol[..., 6:]
     return C1, eq, phi, phid, phidd, sol[..., :6]
 
 
-def compiled_constants(asm: CarrierSystem) -> tuple:
+def compiled_constants(system: CarrierSystem) -> tuple:
     """What the compiled right-hand side (:func:`asymdyn.compiled.carrier_rates`) needs.
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
 
     Returns
     -------
     tuple of ndarray and float
     """
-    Th = asm.fw_theta
+    Th = system.fw_theta
     ThF = Th @ F_SPIN
     return (
-        asm.Theta_fixed + asm.Lambda,
-        asm.fw_axis,
-        asm.fw_origin,
+        system.Theta_fixed + system.Lambda,
+        system.fw_axis,
+        system.fw_origin,
         Th,
         E1_BLOCK @ Th - Th @ E1_BLOCK,
         ThF,
         ThF @ E1_BLOCK.T,
-        asm.fw_mass,
-        asm.fw_cog,
-        float(asm.fixed_masses.sum()),
-        asm.fixed_masses @ asm.fixed_cogs,
-        asm.gravity,
-        float(asm.buoyancy),
-        asm.buoyancy_center.astype(float),
-        asm.mounts_at,
-        asm.mounts_k,
-        asm.mounts_c,
+        system.fw_mass,
+        system.fw_cog,
+        float(system.fixed_masses.sum()),
+        system.fixed_masses @ system.fixed_cogs,
+        system.gravity,
+        float(system.buoyancy),
+        system.buoyancy_center.astype(float),
+        system.mounts_at,
+        system.mounts_k,
+        system.mounts_c,
     )
 
 
-def programmed_rhs(asm: CarrierSystem, prog: Programme) -> Callable[[float, np.ndarray], np.ndarray]:
+def programmed_rhs(system: CarrierSystem, prog: Programme) -> Callable[[float, np.ndarray], np.ndarray]:
     """The state derivative ``y' = f(t, y)`` when every flywheel is programmed, compiled.
 
     The same equations as :func:`accelerations` in one compiled pass
@@ -257,7 +259,7 @@ def programmed_rhs(asm: CarrierSystem, prog: Programme) -> Callable[[float, np.n
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     prog : Programme
         With no free flywheel.
 
@@ -274,7 +276,7 @@ def programmed_rhs(asm: CarrierSystem, prog: Programme) -> Callable[[float, np.n
     >>> f(0.0, np.array([0, 0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 0, 0]))[7:10].round(5).tolist()   # falling
     [0.0, 0.0, -9.80665]
     """
-    consts = compiled_constants(asm)
+    consts = compiled_constants(system)
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         phi, phid, phidd = prog(t)
@@ -286,7 +288,7 @@ def programmed_rhs(asm: CarrierSystem, prog: Programme) -> Callable[[float, np.n
 
 
 def simulate(
-    system: Carrier,
+    carrier: Carrier,
     duration: float,
     dt: float = 1e-3,
     programmes=None,
@@ -299,7 +301,8 @@ def simulate(
 
     Parameters
     ----------
-    system : Carrier
+    carrier : Carrier
+        The description (:func:`asymdyn.carrier.load_carrier`).
     duration, dt : float
         s; outputs every dt.
     programmes : list of callables t -> (phi, phi', phi''), optional
@@ -317,80 +320,80 @@ def simulate(
     CarrierResponse
     """
     if not duration > 0:
-        raise InputError("--duration", f"must be > 0 s, got {duration!r}")
+        raise InputError("duration", f"must be > 0 s, got {duration!r}")
     if not dt > 0:
-        raise InputError("--dt", f"must be > 0 s, got {dt!r}")
+        raise InputError("dt", f"must be > 0 s, got {dt!r}")
     if not (np.isfinite(duration) and np.isfinite(dt)):
-        raise InputError("--duration", f"duration and dt must be finite, got {duration!r}, {dt!r}")
+        raise InputError("duration", f"duration and dt must be finite, got {duration!r}, {dt!r}")
     check_memory(
-        "--duration",
-        duration / dt * 8 * (64 + 8 * len(system.flywheels) + 3 * len(system.mounts)),
+        "duration",
+        duration / dt * 8 * (64 + 8 * len(carrier.flywheels) + 3 * len(carrier.mounts)),
         f"{duration / dt:,.0f} output steps (duration {duration:g} s at dt = {dt:g} s)",
     )
-    asm = assemble(system)
-    prog = Programme(system, programmes)
+    system = assemble(carrier)
+    prog = Programme(carrier, programmes)
     end = prog.table_end() if programmes is None else float("inf")
     if duration > end + 1e-9 * max(1.0, end):
         raise InputError(
-            "--duration",
+            "duration",
             f"a flywheel's spin table ends at t = {end:g} s, before the duration {duration:g} s "
             "(a table programme is not extrapolated)",
         )
-    init = system.initial
+    init = carrier.initial
     q0 = np.concatenate([init.position, init.angles]) if q0 is None else np.asarray(q0, dtype=float)
     V0 = np.array(init.velocity, dtype=float) if V0 is None else np.asarray(V0, dtype=float)
     from scipy.spatial.transform import Rotation
 
-    quat0 = Rotation.from_matrix(orientation(system.angles, q0[3:])).as_quat()
+    quat0 = Rotation.from_matrix(orientation(carrier.angles, q0[3:])).as_quat()
     free = prog.free
-    rate0 = np.array([getattr(fw.spin, "rate", 0.0) for fw in system.flywheels])
+    rate0 = np.array([getattr(fw.spin, "rate", 0.0) for fw in carrier.flywheels])
     y0 = np.concatenate([q0[:3], quat0, V0, prog.phi0[free], rate0[free]])
     nf = int(free.sum())
 
     def rhs(t, y):
-        C1, eq, phi, phid, phidd, Vd = accelerations(asm, prog, t, y)
+        C1, eq, phi, phid, phidd, Vd = accelerations(system, prog, t, y)
         return np.concatenate([C1 @ y[7:10], quat_rate(y[3:7], y[10:13]), Vd, phid[free], phidd[free]])
 
     if not nf:  # every flywheel programmed: the compiled right-hand side
-        rhs = programmed_rhs(asm, prog)
+        rhs = programmed_rhs(system, prog)
 
     t_eval = np.arange(int(round(duration / dt)) + 1) * dt
     sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, method="DOP853", rtol=rtol, atol=atol)
     if not sol.success:
         raise InputError("carrier", f"the integration failed: {sol.message}")
-    return CarrierResponse(asm, _dataset(asm, prog, system, sol.t, sol.y.T, nf, q0[3:]), float(duration))
+    return CarrierResponse(system, _dataset(system, prog, carrier, sol.t, sol.y.T, nf, q0[3:]), float(duration))
 
 
-def _dataset(asm, prog, system, t, Y, nf, angles0):
+def _dataset(system, prog, carrier, t, Y, nf, angles0):
     from asymdyn.carrier.equations import momentum_in_inertial
 
-    m = asm.m
+    m = system.m
     # all samples at once: the equations stack over states
-    C1, eq, phi, phid, phidd, Vd = accelerations(asm, prog, t, Y)
-    angles = angles_from_matrix(system.angles, C1)
+    C1, eq, phi, phid, phidd, Vd = accelerations(system, prog, t, Y)
+    angles = angles_from_matrix(carrier.angles, C1)
     # continuous in time from the initial angles as given (no silent re-expression in the
     # principal range, no 2 pi jumps when an angle passes +-pi)
     angles = np.unwrap(angles, axis=0)
     angles = angles + 2 * np.pi * np.round((np.asarray(angles0, dtype=float) - angles[0]) / (2 * np.pi))
     V = Y[:, 7:13]
-    _, Ls = flywheel_frames(asm, phi)
-    K_fw = (Ls @ asm.fw_theta @ np.swapaxes(Ls, -1, -2)).sum(axis=-3)
+    _, Ls = flywheel_frames(system, phi)
+    K_fw = (Ls @ system.fw_theta @ np.swapaxes(Ls, -1, -2)).sum(axis=-3)
     M_fw = force_cross(V) @ K_fw + eq.K1_star
     fw_screw = -(matvec(K_fw, Vd) + matvec(M_fw, V) + matvec(eq.I, phidd) + matvec(eq.J, phid))
-    Z0 = momentum_in_inertial(asm, Y[:, :3], C1, eq.Z1)
-    spin_inertia = np.einsum("i,sij,j->s", F_SPIN, asm.fw_theta, F_SPIN)
+    Z0 = momentum_in_inertial(system, Y[:, :3], C1, eq.Z1)
+    spin_inertia = np.einsum("i,sij,j->s", F_SPIN, system.fw_theta, F_SPIN)
     energy = (
         0.5 * np.einsum("ni,nij,nj->n", V, eq.K1, V)
         + np.einsum("ni,nis,ns->n", V, eq.I, phid)
         + 0.5 * (phid**2 * spin_inertia).sum(axis=-1)
     )
-    mounts = mount_forces(asm, Y[:, :3], C1, V)
+    mounts = mount_forces(system, Y[:, :3], C1, V)
     angles = np.unwrap(angles, axis=0)
     seq = {"ship": ["psi", "theta", "phi"], "aircraft": ["psi", "theta", "phi"], "euler": ["psi1", "phi", "psi2"]}
     return xr.Dataset(
         {
             "position": (("time", "axis"), Y[:, :3], {"units": "m", "long_name": "O1 in E0"}),
-            "angles": (("time", "angle"), angles, {"units": "rad", "sequence": system.angles}),
+            "angles": (("time", "angle"), angles, {"units": "rad", "sequence": carrier.angles}),
             "quaternion": (("time", "q"), Y[:, 3:7], {"convention": "x, y, z, w; E1 in E0"}),
             "V": (("time", "twist"), Y[:, 7:13], {"long_name": "V = (v, omega) of O1 in E1", "units": "m/s, rad/s"}),
             "dV": (("time", "twist"), Vd, {"units": "m/s^2, rad/s^2"}),
@@ -412,11 +415,11 @@ def _dataset(asm, prog, system, t, Y, nf, angles0):
         coords={
             "time": ("time", t, {"units": "s"}),
             "axis": ["x", "y", "z"],
-            "angle": seq[system.angles],
+            "angle": seq[carrier.angles],
             "twist": ["vx", "vy", "vz", "wx", "wy", "wz"],
             "q": ["x", "y", "z", "w"],
             "flywheel": np.arange(m),
-            "mount": np.arange(len(asm.mounts_at)),
+            "mount": np.arange(len(system.mounts_at)),
         },
-        attrs={"angles": system.angles},
+        attrs={"angles": carrier.angles},
     )

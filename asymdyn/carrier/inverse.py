@@ -1,11 +1,13 @@
-"""Programmed rotation (seed 001 eqs. 12-13): the flywheel programme phi_s(t) that
-makes the carrier move as prescribed.
+"""Programmed rotation: the flywheel programme phi_s(t) that makes the carrier move as
+prescribed, eqs. 12-13 of *Equations of Motion of a Carrier Supporting Dynamically
+Unbalanced and Asymmetric Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5),
+1987), "the carrier paper". The prescribed motion itself: :mod:`asymdyn.carrier.motion`.
 
-With the carrier's motion q1(t) given, eq. 11 is an equation for the flywheel angles
-alone (:mod:`asymdyn.carrier.prescribed`), ``R(phi, phi', phi'') = 0``: six equations,
-linear in the accelerations phi'' but with violently unstable dynamics of its own --
-the rotating imbalances give it modes growing at hundreds of rad/s (+300/s on the
-vibrating table at 100-120 rad/s). Marched from t = 0 it would amplify rounding by
+With the carrier's motion q1(t) given, the paper's eq. 11 is an equation for the
+flywheel angles alone (:mod:`asymdyn.carrier.prescribed`), ``R(phi, phi', phi'') = 0``:
+six equations, linear in the accelerations phi'' but with violently unstable dynamics
+of its own -- the rotating imbalances give it modes growing at hundreds of rad/s
+(+300/s on the vibrating table at 100-120 rad/s). Marched from t = 0 it would amplify rounding by
 exp(300 T); so it is solved over the whole horizon at once, by Gauss collocation
 (:mod:`asymdyn.carrier.collocation`: 4 points per output step, order 8 at the samples),
 from a neutral start -- the file's spin programmes are not used as a guess.
@@ -44,8 +46,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from pydantic import Field, ValidationError, model_validator
-from scipy.interpolate import BPoly, PPoly, make_interp_spline
+from scipy.interpolate import BPoly, PPoly
 
 from asymdyn.carrier.collocation import (
     GaussTableau,
@@ -58,154 +59,16 @@ from asymdyn.carrier.collocation import (
 from asymdyn.carrier.equations import assemble, static_equilibrium
 from asymdyn.carrier.forward import CarrierResponse, simulate
 from asymdyn.carrier.model import Carrier
+from asymdyn.carrier.motion import Motion
 from asymdyn.carrier.prescribed import PrescribedMotion
 from asymdyn.carrier.programme import Programme
+from asymdyn.defaults import CARRIER_ATOL, INVERSE_RTOL
 from asymdyn.errors import InputError
-from asymdyn.io import read_table, read_toml, write_atomic
+from asymdyn.io import write_atomic
 from asymdyn.rigid.rotation import kinematic_matrices, singular
-from asymdyn.validation import Frozen, check_memory, input_error
+from asymdyn.validation import check_memory
 
-ANGLE_NAMES = {"ship": ("psi", "theta", "phi"), "aircraft": ("theta", "psi", "phi"), "euler": ("psi", "theta", "phi")}
-POSITION = ("t", "x", "y", "z")
-
-RTOL_FLOOR = 1e-12  # the smallest --rtol: the equations' residual reaches ~1e-15 of max |P| at best
-
-
-class Motion(Frozen):
-    """A prescribed carrier motion q1(t) = (O1 in E0, three angles of the file's sequence).
-
-    ``kind = "harmonic"``: ``q1 = offset + amplitude sin(2 pi frequency t + phase)`` per
-    coordinate (six numbers each); ``kind = "table"``: a CSV ``t,x,y,z,a1,a2,a3`` (the
-    angles may be named as the sequence names them, ``psi,theta,phi`` for ship), and
-    optionally their rates ``vx,vy,vz,w1,w2,w3`` (d/dt of x, y, z and of the three
-    angles). The derivatives come from interpolating splines of degree 7 (q1' from the
-    rates where the table has them): the error of q1'' falls as h^6, and is estimated as
-    the difference from degree-5 splines (:meth:`derivative_error`).
-    """
-
-    kind: str = "harmonic"
-    duration: float = Field(gt=0)
-    dt: float = Field(0.001, gt=0)
-    offset: tuple[float, ...] = (0.0,) * 6
-    amplitude: tuple[float, ...] = (0.0,) * 6
-    frequency: tuple[float, ...] = (0.0,) * 6
-    phase: tuple[float, ...] = (0.0,) * 6
-    path: str | None = None
-    relative_to: str = Field("origin", description="'origin' or 'equilibrium' (the static equilibrium pose)")
-    base: str = Field("", exclude=True)
-
-    @model_validator(mode="after")
-    def _check(self):
-        if self.kind not in ("harmonic", "table"):
-            raise ValueError(f"kind: expected 'harmonic' or 'table', got {self.kind!r}")
-        for name in ("offset", "amplitude", "frequency", "phase"):
-            if len(getattr(self, name)) != 6:
-                raise ValueError(
-                    f"{name}: expected 6 numbers (x, y, z and three angles), got {len(getattr(self, name))}"
-                )
-        if self.kind == "table" and not self.path:
-            raise ValueError("path: a table motion needs a CSV path")
-        if self.relative_to not in ("origin", "equilibrium"):
-            raise ValueError(f"relative_to: expected 'origin' or 'equilibrium', got {self.relative_to!r}")
-        return self
-
-    def table(self, angles: str = "ship") -> np.ndarray:
-        """The motion table: (rows, 7) or (rows, 13) with the rates.
-
-        Parameters
-        ----------
-        angles : str
-            The carrier's angle sequence (for the angle columns' names).
-
-        Returns
-        -------
-        ndarray
-        """
-        rates = ("vx", "vy", "vz", "w1", "w2", "w3")
-        names = ANGLE_NAMES.get(angles, ("a1", "a2", "a3"))
-        heads = [POSITION + ("a1", "a2", "a3") + rates, POSITION + names, POSITION + names + rates]
-        path = Path(self.base) / str(self.path)
-        data = read_table(path, POSITION + ("a1", "a2", "a3"), "path", "motion table", min_rows=8, alternatives=heads)
-        if data[-1, 0] < self.duration - 1e-9 * max(1.0, self.duration):
-            raise InputError(
-                "duration",
-                f"the motion table {str(path)!r} ends at t = {data[-1, 0]:g} s, before the duration "
-                f"{self.duration:g} s: shorten the duration or extend the table",
-            )
-        return data
-
-    def functions(self, base=None, angles: str = "ship"):
-        """q1(t), q1'(t), q1''(t) as callables (`base` is added to q1: the equilibrium pose).
-
-        Parameters
-        ----------
-        base : array_like (6,), optional
-        angles : str
-            The carrier's angle sequence (a table's column names).
-
-        Returns
-        -------
-        (callable, callable, callable)
-        """
-        base = np.zeros(6) if base is None else np.asarray(base, dtype=float)
-        if self.kind == "harmonic":
-            o, a, f, p = (np.array(x, dtype=float) for x in (self.offset, self.amplitude, self.frequency, self.phase))
-            o = o + base
-            w = 2 * np.pi * f
-            T = lambda t: np.asarray(t, dtype=float)[..., None]  # noqa: E731  (scalar or array of times)
-            return (
-                lambda t: o + a * np.sin(w * T(t) + p),
-                lambda t: a * w * np.cos(w * T(t) + p),
-                lambda t: -a * w * w * np.sin(w * T(t) + p),
-            )
-        return _table_functions(self.table(angles), base, 7)
-
-    def derivative_error(self, angles: str = "ship") -> float:
-        """Estimated error of q1'' from a table: degree 7 against degree 5 splines (0 for
-        a harmonic motion, whose derivatives are exact).
-
-        Parameters
-        ----------
-        angles : str
-
-        Returns
-        -------
-        float
-            Largest difference of q1'' at the table's rows, m/s^2 or rad/s^2.
-        """
-        if self.kind == "harmonic":
-            return 0.0
-        data = self.table(angles)
-        t = data[:, 0]
-        hi, lo = _table_functions(data, np.zeros(6), 7), _table_functions(data, np.zeros(6), 5)
-        return float(np.abs(hi[2](t) - lo[2](t)).max())
-
-
-def _table_functions(data: np.ndarray, base: np.ndarray, k: int):
-    t = data[:, 0]
-    q = make_interp_spline(t, data[:, 1:7] + base, k=k, axis=0)
-    if data.shape[1] == 13:  # the rates are given: q1'' from their spline
-        qd = make_interp_spline(t, data[:, 7:13], k=k, axis=0)
-        return q, qd, qd.derivative(1)
-    return q, q.derivative(1), q.derivative(2)
-
-
-def load_motion(path: str | Path) -> Motion:
-    """Read a prescribed-motion TOML file (``kind = "harmonic"`` or ``"table"``).
-
-    Parameters
-    ----------
-    path : path-like
-
-    Returns
-    -------
-    Motion
-    """
-    data = read_toml(path)
-    try:
-        return Motion.model_validate({**data, "base": str(Path(path).parent)})
-    except ValidationError as exc:
-        raise input_error(exc, "the motion file format") from None
+RTOL_FLOOR = 1e-12  # the smallest rtol: the equations' residual reaches ~1e-15 of max |P| at best
 
 
 @dataclass(frozen=True, eq=False)
@@ -250,7 +113,7 @@ class InverseSolution:
     forward_error_angles_rad: float
     forward: CarrierResponse | None
     converged: bool = True
-    rtol: float = 1e-8
+    rtol: float = INVERSE_RTOL
     stage_residual: float = 0.0
     initial_rates: np.ndarray | None = None
     initial_rates_source: str = "file"
@@ -433,10 +296,10 @@ class InverseSolution:
 
 
 def programmed_rotation(
-    system: Carrier,
+    carrier: Carrier,
     motion: Motion,
-    rtol: float = 1e-8,
-    atol: float = 1e-12,
+    rtol: float = INVERSE_RTOL,
+    atol: float = CARRIER_ATOL,
     verify: bool = True,
     functions=None,
     initial_rates=None,
@@ -448,13 +311,15 @@ def programmed_rotation(
 
     Parameters
     ----------
-    system : Carrier
+    carrier : Carrier
+        The description (:func:`asymdyn.carrier.load_carrier`).
     motion : Motion
         The prescribed motion q1(t), sampled every ``motion.dt``.
     rtol : float
-        Tolerance on the relative residual |R| / max |P| (and the forward check's rtol).
+        Tolerance on the relative residual |R| / max |P| (and the forward check's rtol),
+        from ``RTOL_FLOOR`` to 1; default :data:`asymdyn.defaults.INVERSE_RTOL`.
     atol : float
-        Absolute tolerance of the forward check.
+        Absolute tolerance of the forward check (:data:`asymdyn.defaults.CARRIER_ATOL`).
     verify : bool
         Run the programme forward and compare.
     functions : (callable, callable, callable), optional
@@ -480,15 +345,15 @@ def programmed_rotation(
     >>> sol.solved, sol.kind
     (True, 'exact')
     """
-    asm = assemble(system)
-    m = asm.m
+    system = assemble(carrier)
+    m = system.m
     if m == 0:
         raise InputError("flywheels", "the inverse problem needs at least one flywheel")
     if not (RTOL_FLOOR <= rtol < 1):
         # below the floor the residual is rounding: the Newton steps (to 1e-3 rtol) cannot meet it
-        raise InputError("--rtol", f"expected a tolerance from {RTOL_FLOOR:g} to 1, got {rtol!r}")
-    base = static_equilibrium(asm) if motion.relative_to == "equilibrium" else None
-    q, qd, qdd = functions or motion.functions(base, system.angles)
+        raise InputError("rtol", f"expected a tolerance from {RTOL_FLOOR:g} to 1, got {rtol!r}")
+    base = static_equilibrium(system) if motion.relative_to == "equilibrium" else None
+    q, qd, qdd = functions or motion.functions(base, carrier.angles)
     kind = "exact" if m == 6 else ("least-squares" if m < 6 else "least-effort")
     N = int(round(motion.duration / motion.dt))
     if N < 2:
@@ -497,16 +362,16 @@ def programmed_rotation(
     check_memory("duration", N * (st.stages * 6 * m * 8 * 40 + 4000), f"{N:,} steps of the inverse problem")
     t = np.arange(N + 1) * motion.dt
     ts = stage_times(t, st.stages)
-    if any(singular(system.angles, q(x)[3:]) for x in t[:: max(1, N // 200)]):
-        raise InputError("motion", f"the prescribed angles reach the singularity of the {system.angles} sequence")
+    if any(singular(carrier.angles, q(x)[3:]) for x in t[:: max(1, N // 200)]):
+        raise InputError("motion", f"the prescribed angles reach the singularity of the {carrier.angles} sequence")
     if initial_rates is None:
-        rate0, source = Programme(system)(0.0)[1], "file"
+        rate0, source = Programme(carrier)(0.0)[1], "file"
     else:
         rate0, source = np.asarray(initial_rates, dtype=float), "given"
         if rate0.shape != (m,) or not np.all(np.isfinite(rate0)):
-            raise InputError("--initial-rates", f"expected {m} finite rates (one per flywheel), got {initial_rates!r}")
-    phi0 = np.asarray(system.spin_angle0, dtype=float)
-    eqs = PrescribedMotion(asm, q(ts), qd(ts), qdd(ts))
+            raise InputError("initial_rates", f"expected {m} finite rates (one per flywheel), got {initial_rates!r}")
+    phi0 = np.asarray(carrier.spin_angle0, dtype=float)
+    eqs = PrescribedMotion(system, q(ts), qd(ts), qdd(ts))
     rho, _ = eqs.terms(phi0 + np.outer(ts, rate0), np.tile(rate0, (len(ts), 1)), np.zeros((len(ts), m)))
     scale = max(1.0, float(np.abs(rho).max()), float(np.abs(eqs.R0).max()))
     with np.errstate(all="ignore"):  # a march that runs away is detected and reported, not warned about
@@ -514,14 +379,14 @@ def programmed_rotation(
     horizon = float(t[-1])
     t = col.t  # the whole horizon, or as far as the march got
     phi, rate, acc = sol.phi, sol.phid, _node_accelerations(col, sol)
-    nodes = PrescribedMotion(asm, q(t), qd(t), qdd(t))
+    nodes = PrescribedMotion(system, q(t), qd(t), qdd(t))
     R = nodes.residual(phi, rate, acc)
     P_norm = np.linalg.norm(nodes.flywheel_screw(phi, rate, acc), axis=1)
     stage_rel = float(sol.residual.max() / max(P_norm.max(), 1e-300))
     sing = _sign_changes(col, sol, eqs) if m == 6 else np.zeros(0)
     fwd, ep, ea, Qp = None, float("nan"), float("nan"), None
     if verify:
-        fwd, ep, ea, Qp = _forward_check(system, t, phi, rate, acc, q, qd, rtol, atol)
+        fwd, ep, ea, Qp = _forward_check(carrier, t, phi, rate, acc, q, qd, rtol, atol)
     return InverseSolution(
         t,
         phi,
@@ -540,7 +405,7 @@ def programmed_rotation(
         rate0,
         source,
         sol.iterations,
-        motion.derivative_error(system.angles) if functions is None else 0.0,
+        motion.derivative_error(carrier.angles) if functions is None else 0.0,
         Qp,
         horizon,
     )
@@ -653,13 +518,13 @@ class _HermiteProgramme:
         return [(lambda x, s=s: tuple(v[..., s] for v in self.at(x))) for s in range(m)]
 
 
-def _forward_check(system, t, phi, rate, acc, q, qd, rtol, atol):
+def _forward_check(carrier, t, phi, rate, acc, q, qd, rtol, atol):
     """Run the programme (quintic Hermite through phi, phi', phi'' at the samples) forward."""
     progs = _HermiteProgramme(t, phi, rate, acc).callables()
-    A0, _ = kinematic_matrices(system.angles, q(0.0), qd(0.0))
+    A0, _ = kinematic_matrices(carrier.angles, q(0.0), qd(0.0))
     dt = float(t[1] - t[0])
     fwd = simulate(
-        system,
+        carrier,
         float(t[-1]),
         dt,
         programmes=progs,

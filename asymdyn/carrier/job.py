@@ -11,8 +11,10 @@ import numpy as np
 
 from asymdyn.carrier.equations import StateEquations, initial_equations
 from asymdyn.carrier.forward import CarrierResponse, simulate
-from asymdyn.carrier.inverse import InverseSolution, Motion, programmed_rotation
+from asymdyn.carrier.inverse import InverseSolution, programmed_rotation
 from asymdyn.carrier.model import Carrier
+from asymdyn.carrier.motion import Motion
+from asymdyn.defaults import INVERSE_RTOL
 
 DEFAULT_DURATION = 1.0  # s of forward motion when no motion file sets the horizon
 
@@ -75,7 +77,7 @@ def carrier_job(
     motion: Motion | None = None,
     duration: float | None = None,
     dt: float | None = None,
-    rtol: float = 1e-8,
+    rtol: float = INVERSE_RTOL,
     initial_rates=None,
     progress=None,
 ) -> CarrierJob:
@@ -89,7 +91,7 @@ def carrier_job(
     duration, dt : float, optional
         Of the forward run, s; default the motion's, else ``DEFAULT_DURATION`` and 1 ms.
     rtol : float
-        Tolerance of the inverse's relative residual.
+        Tolerance of the inverse's relative residual (:data:`asymdyn.defaults.INVERSE_RTOL`).
     initial_rates : array_like, optional
         phi'(0) for the inverse (default: the file's programmes at t = 0).
     progress : callable (fraction done), optional

@@ -1,5 +1,7 @@
-"""The carrier description (seed 001): carrier E1, instruments Ep, flywheels Es,
-optional ideal fluid, mounts to the ground, initial state (immutable, validated).
+"""The carrier description: carrier E1, instruments Ep, flywheels Es, optional ideal
+fluid, mounts to the ground, initial state (immutable, validated), in the notation of
+*Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric
+Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987).
 
 Frames: E0 inertial (gravity given in it), E1 the carrier's body frame at O1. All
 positions and inertias of parts are given in E1 (instruments, flywheel placements) or

@@ -1,6 +1,8 @@
-"""The carrier's equations when its motion is prescribed (seed 001 eq. 12).
+"""The carrier's equations when its motion is prescribed: eq. 12 of *Equations of Motion
+of a Carrier Supporting Dynamically Unbalanced and Asymmetric Flywheels in an Inertial
+Medium* (Prikl. Mat. Mekh. 51(5), 1987), "the carrier paper".
 
-With q1(t) given, eq. 11 is an equation for the flywheel angles alone,
+With q1(t) given, the paper's eq. 11 is an equation for the flywheel angles alone,
 
     R = I phi'' + J phi' + K1 V' + M1 V - F1 = 0,     V = A q1',  V' = A q1'' + D q1',
 
@@ -28,7 +30,7 @@ class PrescribedMotion:
 
     Parameters
     ----------
-    asm : CarrierSystem
+    system : CarrierSystem
     q1, q1d, q1dd : ndarray (n, 6)
         The motion (O1 in E0, angles) and its first two derivatives at the n times.
 
@@ -43,30 +45,30 @@ class PrescribedMotion:
     [[0.0, 0.0, 107.87315, 0.1, 0.0, 0.0]]
     """
 
-    def __init__(self, asm: CarrierSystem, q1: np.ndarray, q1d: np.ndarray, q1dd: np.ndarray):
-        self.asm = asm
-        name = asm.carrier.angles
+    def __init__(self, system: CarrierSystem, q1: np.ndarray, q1d: np.ndarray, q1dd: np.ndarray):
+        self.system = system
+        name = system.carrier.angles
         q1, q1d, q1dd = (np.asarray(x, dtype=float) for x in (q1, q1d, q1dd))
         A, D = kinematic_matrices(name, q1, q1d)
         C1 = orientation(name, q1[..., 3:])
         self.V = matvec(A, q1d)
         self.Vd = matvec(A, q1dd) + matvec(D, q1d)
         self.Phi = force_cross(self.V)
-        self.g1 = np.swapaxes(C1, -1, -2) @ asm.gravity  # gravity in E1, (n, 3)
+        self.g1 = np.swapaxes(C1, -1, -2) @ system.gravity  # gravity in E1, (n, 3)
         # the carrier's own part: everything but the flywheels (their weight is theirs)
-        K0 = asm.Theta_fixed + asm.Lambda
-        phi_any = np.zeros(q1.shape[:-1] + (asm.m,))
-        F_all = external_screw(asm, q1[..., :3], C1, self.V, phi_any)
+        K0 = system.Theta_fixed + system.Lambda
+        phi_any = np.zeros(q1.shape[:-1] + (system.m,))
+        F_all = external_screw(system, q1[..., :3], C1, self.V, phi_any)
         F_fw = self._weights(phi_any).sum(axis=-2)
         self.R0 = matvec(K0, self.Vd) + matvec(self.Phi @ K0, self.V) - (F_all - F_fw)
         self.n = len(q1)
 
     def _weights(self, phi: np.ndarray) -> np.ndarray:
         """Each flywheel's weight as a screw about O1 in E1, (n, m, 6)."""
-        asm = self.asm
-        Cs, _ = flywheel_frames(asm, phi)
-        cog = asm.fw_origin + (Cs @ asm.fw_cog[..., None])[..., 0]  # (n, m, 3)
-        f = asm.fw_mass[:, None] * self.g1[..., None, :]  # (n, m, 3)
+        system = self.system
+        Cs, _ = flywheel_frames(system, phi)
+        cog = system.fw_origin + (Cs @ system.fw_cog[..., None])[..., 0]  # (n, m, 3)
+        f = system.fw_mass[:, None] * self.g1[..., None, :]  # (n, m, 3)
         return np.concatenate([f, cross(cog, f)], axis=-1)
 
     def terms(self, phi, phid, phidd) -> tuple[np.ndarray, np.ndarray]:
@@ -80,13 +82,13 @@ class PrescribedMotion:
         -------
         rho, I_cols : ndarray (n, m, 6)
         """
-        asm = self.asm
+        system = self.system
         # float, or complex for the complex-step derivatives of linearised()
         phi, phid, phidd = (np.asarray(x) for x in (phi, phid, phidd))
         phi, phid, phidd = (x.astype(np.result_type(x, float)) for x in (phi, phid, phidd))
-        _, Ls = flywheel_frames(asm, phi)  # (n, m, 6, 6)
+        _, Ls = flywheel_frames(system, phi)  # (n, m, 6, 6)
         LsT = np.swapaxes(Ls, -1, -2)
-        Th = asm.fw_theta  # (m, 6, 6)
+        Th = system.fw_theta  # (m, 6, 6)
         ThF = Th @ F_SPIN  # (m, 6)
         Is = matvec(Ls, ThF)  # (n, m, 6)
         spin = matvec(Ls, matvec(E1_BLOCK, ThF))  # L_s [<e1>] Theta_s f_s
@@ -182,7 +184,7 @@ class PrescribedMotion:
         PrescribedMotion
         """
         out = object.__new__(PrescribedMotion)
-        out.asm = self.asm
+        out.system = self.system
         for k in ("V", "Vd", "Phi", "g1", "R0"):
             setattr(out, k, getattr(self, k)[idx])
         out.n = len(out.V)

@@ -22,14 +22,14 @@ class Programme:
     (the inverse problem's solution) one by one.
     """
 
-    def __init__(self, system: Carrier, override: Sequence[Callable | None] | None = None):
-        self.system = system
-        self.phi0 = system.spin_angle0
-        m = len(system.flywheels)
+    def __init__(self, carrier: Carrier, override: Sequence[Callable | None] | None = None):
+        self.carrier = carrier
+        self.phi0 = carrier.spin_angle0
+        m = len(carrier.flywheels)
         self.rate, self.acc, self.amp, self.omega, self.phase = (np.zeros(m) for _ in range(5))
         self.special: dict[int, Callable] = {}  # flywheel -> callable t -> (phi, phi', phi'')
         self.free = np.zeros(m, dtype=bool)
-        for s, fw in enumerate(system.flywheels):
+        for s, fw in enumerate(carrier.flywheels):
             spin = fw.spin
             given = override[s] if override is not None else None
             if given is not None:
@@ -63,7 +63,7 @@ class Programme:
         -------
         float
         """
-        ends = [float(_read_table(fw.spin)[-1, 0]) for fw in self.system.flywheels if fw.spin.kind == "table"]
+        ends = [float(_read_table(fw.spin)[-1, 0]) for fw in self.carrier.flywheels if fw.spin.kind == "table"]
         return min(ends, default=float("inf"))
 
     def __call__(self, t):

@@ -1,10 +1,12 @@
 """Elementary rotations, the three angle sequences, and the kinematic matrices A, D.
 
 ``C1, C2, C3`` rotate by an angle about e1, e2, e3 (columns: the new basis in the old,
-``[e^1] = [e^0] C``). Sequences (seed 001): ship ``C3(psi) C2(theta) C1(phi)``,
-aircraft ``C2(psi) C3(theta) C1(phi)``, Euler ``C3(psi1) C1(phi) C3(psi2)``; the angles
-are given in that order. For ``C = Ca(a) Cb(b) Cc(c)`` the angular velocity in the
-body frame is ``omega = (Cb Cc)^T e_a a' + Cc^T e_b b' + e_c c'`` = G(angles) angles'.
+``[e^1] = [e^0] C``). Sequences, as in *Equations of Motion of a Carrier Supporting
+Dynamically Unbalanced and Asymmetric Flywheels in an Inertial Medium* (Prikl. Mat.
+Mekh. 51(5), 1987): ship ``C3(psi) C2(theta) C1(phi)``, aircraft ``C2(psi) C3(theta)
+C1(phi)``, Euler ``C3(psi1) C1(phi) C3(psi2)``; the angles are given in that order.
+For ``C = Ca(a) Cb(b) Cc(c)`` the angular velocity in the body frame is
+``omega = (Cb Cc)^T e_a a' + Cc^T e_b b' + e_c c'`` = G(angles) angles'.
 """
 
 from __future__ import annotations

@@ -1,4 +1,6 @@
-"""Skew matrices, screw transforms and cross operators (seed 001 notation, linear part first).
+"""Skew matrices, screw transforms and cross operators, linear part first, in the notation
+of *Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric
+Flywheels in an Inertial Medium* (Prikl. Mat. Mekh. 51(5), 1987) ("the carrier paper").
 
 A motion (twist) is ``V = (v, omega)``, a force or momentum screw ``Z = (p, L)``,
 both with components in one frame. ``L = T [C]`` maps a screw of a frame Ek (origin O,
@@ -35,7 +37,7 @@ def skew(r) -> np.ndarray:
 
 
 def screw_transform(origin, C) -> np.ndarray:
-    """L = T [C] with T = [[E, 0], [<O>, E]], [C] = diag(C, C) (seed eq. 3).
+    """L = T [C] with T = [[E, 0], [<O>, E]], [C] = diag(C, C) (the paper's eq. 3).
 
     Parameters
     ----------

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from asymdyn.carrier.inverse import Motion, programmed_rotation
+from asymdyn.carrier.inverse import programmed_rotation
 from asymdyn.carrier.model import carrier_from_dict
+from asymdyn.carrier.motion import Motion
 from asymdyn.carrier.programme import Programme
 from asymdyn.rigid.rotation import angles_from_matrix, kinematic_matrices, orientation
 
