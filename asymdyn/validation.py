@@ -158,9 +158,9 @@ def memory_budget(text: str) -> float:
         q: Any = registry().Quantity(text.strip())
         n = float(q.magnitude) if q.unitless else float(q.to("byte").magnitude)
     except Exception:  # noqa: BLE001  pint raises many kinds for a bad string
-        raise InputError("--max-memory", f"expected a size such as '2 GB' or '512 MiB', got {text!r}") from None
+        raise InputError("memory_budget", f"expected a size such as '2 GB' or '512 MiB', got {text!r}") from None
     if not (np.isfinite(n) and n > 0):
-        raise InputError("--max-memory", f"must be a size > 0, got {text!r}")
+        raise InputError("memory_budget", f"must be a size > 0, got {text!r}")
     BUDGET.set(n)
     return n
 
@@ -171,7 +171,7 @@ def check_memory(field: str, n_bytes: float, what: str, budget: float | None = N
     Parameters
     ----------
     field : str
-        The input that sets the size (``"duration"``, ``"--grid"``).
+        The input that sets the size (``"duration"``, ``"grid"``).
     n_bytes : float
         What the request would hold, bytes.
     what : str
@@ -191,7 +191,7 @@ def check_memory(field: str, n_bytes: float, what: str, budget: float | None = N
     ...     check_memory("duration", 1e12, "time histories")
     ... except InputError as exc:
     ...     print(exc)
-    duration: time histories would take 931 GiB, more than the 6 GiB a request may use (--max-memory); shorten it or coarsen the step
+    duration: time histories would take 931 GiB, more than the 6 GiB a request may use (`memory_budget`); shorten it or coarsen the step
     """
     from asymdyn.defaults import MEMORY_BUDGET_BYTES
 
@@ -200,7 +200,7 @@ def check_memory(field: str, n_bytes: float, what: str, budget: float | None = N
         raise InputError(
             field,
             f"{what} would take {_size(n_bytes)}, more than the {_size(budget)} a request may use "
-            "(--max-memory); shorten it or coarsen the step",
+            "(`memory_budget`); shorten it or coarsen the step",
         )
 
 

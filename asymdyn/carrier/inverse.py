@@ -201,7 +201,7 @@ class InverseSolution:
         if self.horizon_s is not None and self.t[-1] < self.horizon_s - 1e-12:
             stop = (
                 f"the march diverged after t = {self.t[-1]:g} s of {self.horizon_s:g} s (an unstable mode of the "
-                "programme outgrew the windowed solves; a shorter --window may pass)"
+                "programme outgrew the windowed solves; a shorter `window` may pass)"
             )
         elif self.kind == "least-squares" and self.stage_residual > self.rtol:
             stop = (

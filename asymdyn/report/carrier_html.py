@@ -39,7 +39,9 @@ inertia with the spin axis, (J_xy^2 + J_xz^2)^1/2 about O_s.</p>{% endif %}
 <td class="l">{{ fmt(m.c) }}</td></tr>{% endfor %}</table>{% endif %}
 {% if fluid %}<p>Ideal fluid: {{ fluid }}.</p>{% endif %}
 
-<h3>Equations at the initial state (seed 001, eq. 8)</h3>
+<h3>Equations at the initial state (eq. 8)</h3>
+<p class="note">Eq. 8 of <i>Equations of Motion of a Carrier Supporting Dynamically Unbalanced and Asymmetric Flywheels
+in an Inertial Medium</i> (Prikl. Mat. Mekh. 51(5), 1987).</p>
 <p class="note">K1: the carrier's generalized inertia about O1 in E1 (flywheels, instruments and added masses included),
 rows and columns (v_x, v_y, v_z, w_x, w_y, w_z); dV/dt the initial acceleration.</p>
 <table><tr><th class="l">K1</th>{% for c in screw %}<th>{{ c }}</th>{% endfor %}</tr>

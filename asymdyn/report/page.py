@@ -55,7 +55,8 @@ TEMPLATE = """<!doctype html>
 <body>
 <h1>asymdyn report: {{ vehicle }}</h1>
 <p class="note">{{ n_bodies }} bodies, {{ n_coords }} coordinates, {{ n_springs }} springs, {{ n_dampers }} dampers.
-Scenario: {{ scenario }}. Angles in the paper's signs (+phix lowers the left side, +phiy raises the front).</p>
+Scenario: {{ scenario }}. Angles in the signs of <i>Analytic Solution of the Motion Equations of the Rolling Stock
+Chassis Incorporating the Effect of Asymmetry and Kinematics Excitation</i> (+phix lowers the left side, +phiy raises the front).</p>
 
 <h2>Safety verdict</h2>
 <p id="verdict" class="verdict {{ 'safe' if safe else 'unsafe' }}">{{ verdict }}</p>

@@ -1,4 +1,9 @@
-"""Tables for the terminal (rich): they show results, they compute nothing."""
+"""Tables for the terminal (rich): they show results, they compute nothing.
+
+Angles are in the signs of "Analytic Solution of the Motion Equations of the Rolling Stock
+Chassis Incorporating the Effect of Asymmetry and Kinematics Excitation" (the
+rolling-stock paper): +phix lowers the left side, +phiy raises the front.
+"""
 
 from __future__ import annotations
 
@@ -6,16 +11,27 @@ from collections.abc import Sequence
 
 import numpy as np
 from rich.markup import escape
+from rich.rule import Rule
 from rich.table import Table
+from rich.text import Text
 
+from asymdyn.defaults import RANDOM_RISK_PER_KM
 from asymdyn.vehicle.analysis.comfort import PointComfort
 from asymdyn.vehicle.analysis.frequency import ProfileFRF
 from asymdyn.vehicle.analysis.laplace import LaplaceRoute
 from asymdyn.vehicle.analysis.modal import Modes
+from asymdyn.vehicle.analysis.spectral import MonteCarloEstimate, RandomTrackStatistics
 from asymdyn.vehicle.analysis.static import StaticState
 from asymdyn.vehicle.analysis.twist import TwistTest
+from asymdyn.vehicle.job import MainJob
 from asymdyn.vehicle.safety.assessment import Assessment
 from asymdyn.vehicle.search.asymmetry import PermissibleRange
+
+ROLLING_STOCK_PAPER = (
+    "Analytic Solution of the Motion Equations of the Rolling Stock Chassis Incorporating the Effect of "
+    "Asymmetry and Kinematics Excitation"
+)
+"""The title of the paper the vehicle model follows (its signs of the angles, its eqs.)."""
 
 
 def modes_table(m: Modes) -> Table:
@@ -29,7 +45,10 @@ def modes_table(m: Modes) -> Table:
     -------
     rich.table.Table
     """
-    table = Table(title="Natural modes (undamped; angles in the paper's signs: +phix lowers the left side)")
+    table = Table(
+        title="Natural modes (undamped; angles in the rolling-stock paper's signs: +phix lowers the left side)",
+        caption=f"rolling-stock paper: {ROLLING_STOCK_PAPER}",
+    )
     for col in ("#", "f (Hz)", "omega (rad/s)", "name", "group"):
         table.add_column(
             col, justify="right" if col not in ("name", "group") else "left", no_wrap=col in ("name", "group")
@@ -182,7 +201,7 @@ def spring_table(st: StaticState) -> Table:
 
 
 def laplace_tables(route: LaplaceRoute) -> list:
-    """The paper's route in the terminal: C_A, the coefficients of D(p), the roots with
+    """The rolling-stock paper's analytic route in the terminal: C_A, the coefficients of D(p), the roots with
     their multiplicity, and the non-zero partial-fraction coefficients L_ji,k.
 
     Parameters
@@ -261,7 +280,7 @@ def ranges_table(ranges: Sequence[PermissibleRange], reference: str, under: str 
     return table
 
 
-def random_table(stats) -> Table:
+def random_table(stats: RandomTrackStatistics) -> Table:
     """Per-wheel load statistics on random track (:mod:`asymdyn.vehicle.analysis.spectral`).
 
     Parameters
@@ -354,3 +373,92 @@ def flights_table(a: Assessment) -> Table:
             landing,
         )
     return table
+
+
+def random_report(stats: RandomTrackStatistics, mc: MonteCarloEstimate | None = None, seeds: int = 0) -> list:
+    """What ``asymdyn random`` prints: the per-wheel table, the worst wheel, the band, and
+    with a Monte Carlo check its figures beside the spectral ones.
+
+    Parameters
+    ----------
+    stats : RandomTrackStatistics
+    mc : MonteCarloEstimate, optional
+        The time-domain check (``--monte-carlo``).
+    seeds : int
+        How many seeds it ran.
+
+    Returns
+    -------
+    list
+        Rich tables and lines of text, in print order.
+    """
+    items: list = [
+        random_table(stats),
+        stats.describe(),
+        f"band {stats.band_hz[0]:.3g} .. {stats.band_hz[1]:.3g} Hz (the profile's wavelengths at this speed), "
+        f"{stats.frequencies} frequencies",
+    ]
+    if mc is not None:
+        items.append(f"Monte Carlo over {seeds} seeds, {mc.seconds:g} s (spectral in brackets):")
+        for j, w in enumerate(stats.wheels):
+            items.append(
+                f"  {w.name}: sigma {mc.sigma_n[j] / 1e3:.3f} ({w.sigma_n / 1e3:.3f}) kN, up-crossings "
+                f"{mc.upcrossing_rate_hz[j]:.2f} ({w.upcrossing_rate_hz:.2f}) Hz, Q 99.85 % "
+                f"{mc.q_99_85_n[j] / 1e3:.2f} ({w.q_99_85_n / 1e3:.2f}) kN, {int(mc.exceedances[j])} exceedances"
+            )
+    return items
+
+
+def main_job_report(job: MainJob, coupling: dict) -> list:
+    """What ``asymdyn run`` prints of the main job: modes and groups, static loads, the
+    response and its verdict, comfort, the permissible asymmetry and the map, the twist
+    test and, on random track, the wheel loads' statistics.
+
+    Parameters
+    ----------
+    job : MainJob
+    coupling : dict
+        Which parameters would couple which groups
+        (:func:`~asymdyn.vehicle.analysis.modal.group_coupling`).
+
+    Returns
+    -------
+    list
+        Rich renderables and lines of text (plain strings read as rich markup), in print
+        order.
+    """
+    v, m, r = job.vehicle, job.modes, job.response
+    items: list = [
+        Rule(f"asymdyn run: {v.name}"),
+        f"{len(v.bodies)} bodies, {job.system.n} coordinates, {len(v.springs)} springs, {len(v.dampers)} dampers",
+        modes_table(m),
+        groups_table(m),
+    ]
+    if len(m.groups) > 1 and coupling:
+        items.append(coupling_table(coupling))
+    elif len(m.groups) == 1:
+        items.append("All coordinates are coupled: the vehicle's asymmetries join every group.")
+    items += [
+        static_table(job.static),
+        f"Response: {job.scenario.describe()}",
+        safety_table(r.assessment),
+        r.assessment.verdict(),
+    ]
+    if r.comfort:
+        items.append(comfort_table(r.comfort))
+    items += [ranges_table(job.ranges, job.reference), Text(f"Map: {job.map.describe()}")]
+    if job.twist is not None:
+        items += [
+            twist_table(job.twist),
+            job.twist.describe(),
+            ranges_table(job.twist_ranges, job.reference, "under the twist test"),
+        ]
+    else:
+        items.append(f"no twist test: {job.twist_note}")
+    if job.random is not None:
+        items += [
+            random_table(job.random),
+            job.random.describe(),
+            ranges_table(job.random_ranges, job.reference, f"at {RANDOM_RISK_PER_KM:g} exceedances per km"),
+        ]
+    return items

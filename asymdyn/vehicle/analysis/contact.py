@@ -274,7 +274,7 @@ def unilateral_response(
             break
         if len(events) >= MAX_SWITCHES:
             raise InputError(
-                "--contact",
+                "contact",
                 f"more than {MAX_SWITCHES} lift-offs and landings: the contact chatters; "
                 "refine dt or check the vehicle",
             )

@@ -277,15 +277,15 @@ def profile_response(
     from asymdyn.vehicle.analysis.modal import modes
 
     if not speed > 0:
-        raise InputError("--speed", f"must be > 0 m/s, got {speed!r}")
+        raise InputError("speed", f"must be > 0 m/s, got {speed!r}")
     if not 0 < fmin < fmax:
-        raise InputError("--fmin", f"expected 0 < fmin < fmax, got {fmin}, {fmax}")
+        raise InputError("fmin", f"expected 0 < fmin < fmax, got {fmin}, {fmax}")
     out_all = outputs(system)
     first_body = system.coordinates[0].split(".")[0] + "."
     wanted = list(names) or [c for c in out_all.names if c.startswith((first_body, "wheel"))]
     missing = [x for x in wanted if x not in out_all.names]
     if missing:
-        raise InputError("--output", f"no output {missing[0]!r}; outputs are {list(out_all.names)}")
+        raise InputError("names", f"no output {missing[0]!r}; outputs are {list(out_all.names)}")
     idx = [out_all.names.index(x) for x in wanted]
     f = np.geomspace(fmin, fmax, points)
     H = profile_frf(system, speed, 2 * np.pi * f / speed)[:, idx]

@@ -126,7 +126,7 @@ def simulate(
         Keep no histories, only a running summary (:mod:`asymdyn.vehicle.analysis.stream`):
         the same extremes and verdict, exceedance counts, load histograms and spectral
         comfort figures, in memory that does not grow with the run. Default: stream
-        when the histories would not fit the memory budget (``--max-memory``).
+        when the histories would not fit the memory budget (:func:`asymdyn.validation.memory_budget`).
 
     Returns
     -------
@@ -148,13 +148,13 @@ def simulate(
     from asymdyn.vehicle.assemble import assemble, unsprung_matrix
     from asymdyn.vehicle.safety.assessment import assess_tracked
     from asymdyn.vehicle.safety.criteria import Unloading
-    from asymdyn.vehicle.safety.loads import LoadTracker, axle_groups, axle_mean
+    from asymdyn.vehicle.safety.loads import LoadTracker, reference_load
     from asymdyn.vehicle.track.inputs import check_coverage, support_motion
     from asymdyn.vehicle.track.scenario import with_extent
 
     wanted = requested(outputs)
     if contact not in ("bilateral", "unilateral"):
-        raise InputError("--contact", f"expected 'bilateral' or 'unilateral', got {contact!r}")
+        raise InputError("contact", f"expected 'bilateral' or 'unilateral', got {contact!r}")
     system = assemble(vehicle)
     check_time_step(system, scenario.dt)
     X = np.array([s.at[0] for s in system.supports]) if system.supports else np.zeros(1)
@@ -163,7 +163,7 @@ def simulate(
     if stream is None:  # automatic: when the histories would not fit the memory budget
         stream = contact == "bilateral" and not fits_memory(N * 8 * 64)
     if stream and contact == "unilateral":
-        raise InputError("--stream", "unilateral contact switches regimes on the whole history: it cannot stream")
+        raise InputError("stream", "unilateral contact switches regimes on the whole history: it cannot stream")
     t = None if stream else scenario.times(X.min())  # (the memory check for the full histories)
     t_end = (N - 1) * dt
     scenario = with_extent(scenario, X.min() - 1.0, scenario.speed * t_end + X.max() + 1.0)
@@ -196,7 +196,7 @@ def simulate(
     if stream:
         from asymdyn.vehicle.analysis.stream import RunningSummary
 
-        ref = axle_mean(Q0, axle_groups(np.asarray(positions))) if criterion.reference == "axle" else Q0
+        ref = reference_load(Q0, np.asarray(positions), criterion.reference)
         summary = RunningSummary(ref, criterion.limit, len(points), dt)
         tracker = summary.loads
         from threadpoolctl import threadpool_limits

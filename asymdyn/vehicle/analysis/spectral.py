@@ -360,7 +360,7 @@ def wheel_load_statistics(
 
     check_random(scenario)
     if not length_m > 0:
-        raise InputError("--length", f"must be > 0 m, got {length_m!r}")
+        raise InputError("length_m", f"must be > 0 m, got {length_m!r}")
     criterion = get_criterion("unloading", limit=limit, reference=reference)
     system = assemble(vehicle)
     st = static_state(vehicle, system)

@@ -144,7 +144,7 @@ def twist_geometry(vehicle: Vehicle, supports: tuple[Support, ...] | None = None
     has_sides = [np.any((np.round(X, 3) == x) & (Y > 0)) and np.any((np.round(X, 3) == x) & (Y < 0)) for x in wheelsets]
     if len(wheelsets) < 2 or not all(has_sides):
         raise InputError(
-            "VEHICLE",
+            "vehicle",
             "twist test: looked for two or more wheelsets (ground springs at distinct X, each with a left and a "
             f"right wheel, Y > 0 and Y < 0), found supports at X = {sorted(set(np.round(X, 3).tolist()))}",
         )

@@ -62,7 +62,7 @@ def to_fmu(
     try:
         from pythonfmu.builder import FmuBuilder
     except ImportError:
-        raise InputError("--fmu", "pythonfmu is not installed (pip install 'asymdyn[fmi]')") from None
+        raise InputError("fmu", "pythonfmu is not installed (pip install 'asymdyn[fmi]')") from None
     from asymdyn.vehicle.export import fmu_slave
 
     model = to_statespace(vehicle, outputs, points, unsprung)

@@ -73,9 +73,7 @@ class StateSpaceModel:
         try:
             import control
         except ImportError:
-            raise InputError(
-                "--statespace", "python-control is not installed (pip install 'asymdyn[control]')"
-            ) from None
+            raise InputError("control", "python-control is not installed (pip install 'asymdyn[control]')") from None
         names = {k: [x.replace(".", "_") for x in getattr(self, k)] for k in ("states", "inputs", "outputs")}
         return control.ss(self.A, self.B, self.C, self.D, **names)
 
@@ -182,7 +180,7 @@ def to_statespace(
     maps = output_maps(system, list(points), Q0, static_force, unsprung)
     unknown = [o for o in outputs if o not in maps]
     if unknown:
-        raise InputError("--output", f"unknown output {unknown[0]!r}; expected some of {list(maps)}")
+        raise InputError("outputs", f"unknown output {unknown[0]!r}; expected some of {list(maps)}")
     Mi = np.linalg.inv(system.M)
     zero_s = np.zeros((n, ns))
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ system.K, -Mi @ system.C]])

@@ -156,7 +156,7 @@ def run_sweep(
     if store is not None:
         store = Path(store)
         if store.exists() and any(store.glob("part-*.parquet")) and not resume:
-            raise InputError("store", f"{store} already holds a sweep: resume it, or remove it")
+            raise InputError("store", f"{store} already holds a sweep: add `resume` to continue it, or remove it")
         store.mkdir(parents=True, exist_ok=True)
         stored = _done(store, fp) if resume else {}
     starts = [k for k in range(0, B, chunk) if k not in stored]
@@ -180,7 +180,7 @@ def run_sweep(
         raise InputError(
             "sweep",
             f"interrupted after {n} of {B} variants"
-            + (f"; they are stored in {store}: resume the sweep to continue" if store else ""),
+            + (f"; they are stored in {store}: rerun with `resume`" if store else ""),
         ) from None
     order = sorted(results)
     cols = {key: np.concatenate([np.asarray(results[k][key]) for k in order]) for key in results[order[0]]}

@@ -75,7 +75,7 @@ def test_a_deterministic_scenario_is_refused_by_name():
     sc = scenario_from_dict({"speed": 30, "left": {"shape": "cosine-bump", "start": 5, "length": 6, "height": 0.01}})
     with pytest.raises(InputError, match="left.shape: 'cosine-bump' is deterministic"):
         wheel_load_statistics(preset("paper-9dof"), sc)
-    with pytest.raises(InputError, match="--length"):
+    with pytest.raises(InputError, match="^length_m: must be > 0 m"):
         wheel_load_statistics(preset("paper-9dof"), scenario_from_dict(ORE), length_m=0.0)
     empty = {**ORE, "left": {"shape": "ore-b176", "wavelength_min": 50.0, "wavelength_max": 10.0}}
     with pytest.raises(InputError, match="left.wavelength_min: must be shorter than wavelength_max"):

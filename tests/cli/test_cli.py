@@ -1,12 +1,15 @@
 """The command line: JSON contract of SPEC "Files and commands", tables, plots, presets."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from asymdyn import assemble, load_vehicle, modes, preset, static_state
 from asymdyn.cli import main
+
+TABLE = "examples/vibrating_table/table.toml"
 
 
 def run_cli(args, capsys):
@@ -143,3 +146,87 @@ def test_run_shows_every_permissible_range(capsys, tmp_path):
     out, _ = run_cli(["run", "--report", str(tmp_path / "report")], capsys)
     line = next(x for x in out.splitlines() if "excitation.lr_ratio" in x and "│" in x)
     assert "[" in line and "]" in line
+
+
+def run_bad(args, capsys):
+    """Exit 2 and the one line on stderr."""
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+    return err.removeprefix("asymdyn: error: ").strip()
+
+
+@pytest.mark.parametrize(
+    "args, line",
+    [
+        # the library names its parameters (fmin, stream, outputs); the user reads the flags
+        (["frf", "paper-9dof", "--fmin", "5", "--fmax", "1"], "--fmin: expected 0 < fmin < fmax, got 5.0, 1.0"),
+        (["frf", "paper-9dof", "--speed", "-3"], "--speed: must be > 0 m/s, got -3.0"),
+        (["frf", "paper-9dof", "--output", "nope"], "--output: no output 'nope'; outputs are ["),
+        (["simulate", "paper-9dof", "bump-left", "--contact", "unilateral", "--stream"], "--stream: unilateral"),
+        (["export", "paper-9dof", "--statespace", "x.npz", "--output", "nope"], "--output: unknown output 'nope'"),
+        (["--max-memory", "lots", "modes", "paper-9dof"], "--max-memory: expected a size such as '2 GB'"),
+    ],
+)
+def test_library_fields_are_named_as_flags(args, line, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert run_bad(args, capsys).startswith(line)
+
+
+def test_a_file_field_that_shares_an_unset_flag_name_stays_the_files(tmp_path, capsys):
+    """A motion file's `duration` beside `carrier run --duration` (not given) is the file's."""
+    text = open("examples/vibrating_table/motion.toml").read().replace("duration = 0.1", "duration = -1.0")
+    (tmp_path / "m.toml").write_text(
+        text.replace('path = "motion.csv"', f'path = "{Path.cwd()}/examples/vibrating_table/motion.csv"')
+    )
+    line = run_bad(["carrier", "run", TABLE, str(tmp_path / "m.toml"), "--report", str(tmp_path / "r")], capsys)
+    assert line.startswith("duration: ")
+
+
+def test_the_memory_budget_is_named_as_the_flag(capsys):
+    line = run_bad(["--max-memory", "1 MB", "simulate", "paper-9dof", "bump-left", "--json", "--no-stream"], capsys)
+    assert "a request may use (--max-memory)" in line
+
+
+RANDOM = ["asymmetry", "paper-9dof", "examples/vehicles/random-track.toml", "--criterion", "random"]
+COG_Y = ["--param", "bodies.body.cog.y", "--range", "-0.3", "0.3", "--grid", "3"]
+
+
+@pytest.mark.parametrize(
+    "extra, line",
+    [
+        ([], "--risk: is required with --criterion random"),
+        (["--risk", "1e-3/year"], "--risk: expected a rate per km ('1e-4/km') or a probability per run"),
+        (["--risk", "2/run"], "--risk: a probability per run must be < 1, got 2"),
+        (["--risk", "1e-3/run", "--length", "0 km"], "--length: must be a length > 0, got '0 km'"),
+        (["--risk", "1e-3/run", "--length", "far"], "--length: expected a length such as '10 km', got 'far'"),
+    ],
+)
+def test_the_risk_grammar(extra, line, capsys):
+    assert run_bad([*RANDOM, *COG_Y, *extra], capsys).startswith(line)
+
+
+def test_a_rate_per_km_needs_no_length(capsys):
+    """The length is read for a '/run' risk only (a bad --length beside '/km' is no error)."""
+    doc = json.loads(run_cli([*RANDOM, *COG_Y, "--risk", "1e-4/km", "--length", "far", "--json"], capsys)[0])
+    assert doc["limit"] == pytest.approx(1e-4)
+
+
+def test_the_twist_criterion_needs_no_scenario(capsys):
+    doc = json.loads(run_cli(["asymmetry", "paper-9dof", "--criterion", "twist", *COG_Y, "--json"], capsys)[0])
+    assert doc["param"] == "bodies.body.cog.y" and doc["safe_at_current_value"]
+
+
+def test_printing_matrices_leaves_numpys_print_options_alone(capsys):
+    before = np.get_printoptions()
+    out, _ = run_cli(["carrier", "equations", TABLE], capsys)
+    assert "K1 =" in out and np.get_printoptions() == before
+
+
+def test_help_names_the_papers_by_title(capsys):
+    out, _ = run_cli(["--help"], capsys)
+    assert "Analytic Solution of the Motion Equations of the Rolling Stock" in " ".join(out.split())
+    assert "seed" not in out
+    out, _ = run_cli(["carrier", "--help"], capsys)
+    assert "Prikl. Mat. Mekh. 51(5), 1987" in out and "seed" not in out
