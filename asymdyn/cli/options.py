@@ -20,7 +20,7 @@ from typing import Any
 
 import click
 
-from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
+from asymdyn.defaults import INVERSE_RTOL, Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.units import LENGTH, to_si
 
@@ -573,7 +573,7 @@ def inverse_options(f: Callable) -> Callable:
     f = click.option(
         "--rtol",
         type=float,
-        default=1e-8,
+        default=INVERSE_RTOL,
         show_default=True,
         callback=inverse_rtol,
         help="tolerance on the inverse's relative residual",

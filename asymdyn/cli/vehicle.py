@@ -208,7 +208,7 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     type=int,
     default=None,
     callback=at_least(2),
-    help="points per parameter (map default 15, range default 41)",
+    help=f"points per parameter (map default {MAP_POINTS}, range default {RANGE_POINTS})",
 )
 @click.option(
     "--criterion",
@@ -548,7 +548,7 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static
     verdict, the permissible range of each asymmetry and a two-asymmetry map,
     printed and written as a self-contained HTML report."""
     from asymdyn.report.page import write_report
-    from asymdyn.report.vehicle_html import report_context
+    from asymdyn.report.vehicle_html import TEMPLATE, report_context
     from asymdyn.vehicle.job import main_job
 
     v = vehicle_arg(vehicle)
@@ -561,7 +561,7 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static
         file_backend()
     with err.status("drawing the report ..."):
         context = report_context(job, job.response.assessment.verdict(), interactive=not static_figures)
-        path = write_report(report_dir, context)
+        path = write_report(report_dir, context, TEMPLATE)
     out.print(f"report: {path}")
 
 

@@ -1,5 +1,7 @@
 """Pictures of permissible asymmetry: the worst unloading ratio across one parameter's
-range, and the safe region of a two-parameter map. Draw results only."""
+range, small multiples of several ranges, and the safe region of a two-parameter map.
+Draw results only (matplotlib; their interactive twins are in
+:mod:`asymdyn.report.interactive`)."""
 
 from __future__ import annotations
 
@@ -82,3 +84,41 @@ def plot_map(result, path) -> Path:
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def plot_ranges(results, path) -> Path:
+    """Small multiples: worst dQ/Q0 across each asymmetry's range.
+
+    Parameters
+    ----------
+    results : sequence of PermissibleRange
+    path : path-like
+        PNG file to write.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    n = len(results)
+    cols = 3
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(13, 3.3 * rows), squeeze=False)
+    for ax, r in zip(axes.ravel(), results):
+        x, y = r.scan.values[:, 0], r.scan.worst_ratio
+        ax.plot(x, y, ".-", ms=3)
+        ax.axhline(r.limit, color="red", ls="--", lw=1)
+        ax.axvline(r.value, color="black", lw=1)
+        lo, hi = r.permissible
+        ax.axvspan(
+            lo if lo is not None else r.range[0], hi if hi is not None else r.range[1], color="green", alpha=0.12
+        )
+        ax.set_title(r.param, fontsize=9)
+        ax.set_ylabel(f"max {r.label}", fontsize=8)
+        if r.label != "dQ/Q0":  # a rate spanning decades (random track)
+            ax.set_yscale("log")
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return save_figure(fig, path, dpi=90)
