@@ -22,6 +22,7 @@ import numpy as np
 from asymdyn.carrier.added_mass import added_mass_matrix
 from asymdyn.carrier.model import Carrier
 from asymdyn.carrier.programme import Programme
+from asymdyn.records import as_record
 from asymdyn.rigid.inertia import mises_inertia
 from asymdyn.rigid.rotation import elementary, kinematic_matrices, orientation
 from asymdyn.rigid.spatial import block_skew, cross, force_cross, matvec, screw_transform
@@ -186,16 +187,9 @@ class StateEquations:
         dict
             ``K1, M1, I, J, F1, V, acceleration``.
         """
-        eq = self.equations
-        return {
-            "K1": eq.K1.tolist(),
-            "M1": eq.M1.tolist(),
-            "I": eq.I.tolist(),
-            "J": eq.J.tolist(),
-            "F1": eq.F1.tolist(),
-            "V": eq.V.tolist(),
-            "acceleration": self.acceleration.tolist(),
-        }
+        doc = as_record(self.equations, drop=("K1_star", "Z1"))
+        doc["acceleration"] = self.acceleration.tolist()
+        return doc
 
 
 @dataclass(frozen=True)
