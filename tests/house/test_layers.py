@@ -151,3 +151,9 @@ def test_a_function_level_import_counts(tmp_path):
     f = tmp_path / "m.py"
     f.write_text("def f():\n    from asymdyn.vehicle.analysis import twist\n    import asymdyn.parallel\n")
     assert imports_of(f) == {"asymdyn.vehicle.analysis.twist", "asymdyn.parallel"}
+
+
+def test_the_command_line_stays_thin():
+    """No file of cli/ over 600 lines (issue 20): library logic lives in the library."""
+    long = {p.name: n for p in (PACKAGE / "cli").glob("*.py") if (n := len(p.read_text().splitlines())) > 600}
+    assert long == {}
