@@ -55,12 +55,15 @@ def file_backend() -> None:
 def draw(path: str | None, drawing: Callable[[str], object]) -> None:
     """Draw to `path` when one was asked for, and say so on stderr.
 
+    The figure the drawing returns is closed (a command line leaves none open).
+
     Parameters
     ----------
     path : str or None
         The figure file; None draws nothing.
     drawing : callable
-        Takes the path and draws there.
+        Takes the path and writes the figure there: a ``plot_*`` function's
+        ``lambda path: plot_x(result, path)``, returning its matplotlib Figure.
 
     Examples
     --------
@@ -68,7 +71,12 @@ def draw(path: str | None, drawing: Callable[[str], object]) -> None:
     """
     if path:
         file_backend()
-        drawing(path)
+        import matplotlib.pyplot as plt
+        from matplotlib.figure import Figure
+
+        fig = drawing(path)
+        if isinstance(fig, Figure):
+            plt.close(fig)
         err.print(f"wrote {path}")
 
 

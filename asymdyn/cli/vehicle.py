@@ -175,7 +175,8 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     res = profile_response(assemble(v), vel, names, fmin, fmax)
     from asymdyn.report.frf_plot import plot_frf
 
-    draw(plot, lambda path: plot_frf(res, path, f"{v.name} at {vel * 3.6:.0f} km/h: response per metre of profile"))
+    title = f"{v.name} at {vel * 3.6:.0f} km/h: response per metre of profile"
+    draw(plot, lambda path: plot_frf(res, path, title=title))
     if as_json:
         emit_json(res.to_dict())
         return

@@ -5,31 +5,50 @@ Draw results only (matplotlib; their interactive twins are in
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure, FigureBase
 
-from asymdyn.report.figures import save_figure
+from asymdyn.report.figures import draw_one, draw_panels
 
 
-def plot_range(result, path) -> Path:
+def plot_range(result, path=None, *, ax: Axes | None = None) -> Figure:
     """Worst dQ/Q0 against the parameter, the limit, the current value, the permissible ends.
 
     Parameters
     ----------
     result : PermissibleRange
-    path : path-like
-        PNG file to write.
+        From :func:`asymdyn.vehicle.search.asymmetry.permissible_range`.
+    path : path-like, optional
+        PNG file to write as well.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (your own figure; its layout is left to you). By default a
+        new figure, closed once written to `path`.
 
     Returns
     -------
-    Path
-        The file written.
+    matplotlib.figure.Figure
+        The figure drawn (that of `ax` when given).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from asymdyn import preset
+    >>> from asymdyn.vehicle.search.asymmetry import ParameterSpace, permissible_range
+    >>> from asymdyn.vehicle.track.scenarios import builtin_scenario
+    >>> space = ParameterSpace(preset("paper-9dof-asymmetric"), builtin_scenario("bump-left"))
+    >>> result = permissible_range(space, "bodies.body.cog.y", -0.6, 0.6, points=5)
+    >>> fig, ax = plt.subplots()
+    >>> plot_range(result, ax=ax) is fig
+    True
+    >>> plt.close(fig)
     """
+    return draw_one(lambda a: _range(a, result), ax, path, figsize=(7, 4))
+
+
+def _range(ax, result) -> None:
     x = result.scan.values[:, 0]
     y = result.scan.worst_ratio
-    fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(x, y, "o-", ms=3, label="max dQ/Q0 over all wheels")
     ax.axhline(result.limit, color="red", ls="--", label=f"limit {result.limit:g}")
     ax.axvline(result.value, color="black", lw=1, label=f"current {result.value:g}")
@@ -41,29 +60,42 @@ def plot_range(result, path) -> Path:
     ax.set_ylabel("max dQ/Q0")
     ax.set_title(f"permissible {result.param}: [{_fmt(lo)}, {_fmt(hi)}]")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save_figure(fig, path)
 
 
 def _fmt(v):
     return "whole range" if v is None else f"{v:.4g}"
 
 
-def plot_map(result, path) -> Path:
+def plot_map(result, path=None, *, ax: Axes | None = None) -> Figure:
     """Filled contours of the worst dQ/Q0 over two parameters; the limit contour bounds the safe region.
+
+    The colour bar takes its room from the axes drawn into.
 
     Parameters
     ----------
     result : AsymmetryMap
-    path : path-like
-        PNG file to write.
+        From :func:`asymdyn.vehicle.search.asymmetry.asymmetry_map`.
+    path : path-like, optional
+        PNG file to write as well.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (your own figure; its layout is left to you). By default a
+        new figure, closed once written to `path`.
 
     Returns
     -------
-    Path
-        The file written.
+    matplotlib.figure.Figure
+        The figure drawn (that of `ax` when given).
+
+    Examples
+    --------
+    A map takes a sweep of many variants, so in prose: ``fig = plot_map(amap)`` returns
+    the open figure, ``plot_map(amap, "map.png")`` writes it and closes it, and
+    ``plot_map(amap, ax=axes[1])`` draws into a panel of your own figure.
     """
-    fig, ax = plt.subplots(figsize=(7, 5.5))
+    return draw_one(lambda a: _map(a, result), ax, path, figsize=(7, 5.5))
+
+
+def _map(ax, result) -> None:
     label = f"max {result.label}"
     values, limit = result.worst_ratio, result.limit
     if result.label != "dQ/Q0":  # a rate spanning decades (random track): drawn as its log10
@@ -71,7 +103,7 @@ def plot_map(result, path) -> Path:
         label = f"log10 {label}"
     R = np.ma.masked_invalid(values)
     cs = ax.contourf(result.a, result.b, R, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=ax, label=label)
+    ax.figure.colorbar(cs, ax=ax, label=label)
     if np.nanmin(values) < limit < np.nanmax(values):
         ax.contour(result.a, result.b, R, levels=[limit], colors="red", linewidths=2)
     ax.plot(*result.current, "w*", ms=14, mec="black", label="current vehicle")
@@ -82,28 +114,46 @@ def plot_map(result, path) -> Path:
     ax.set_ylabel(result.params[1])
     ax.set_title(f"safe region: max {result.label} <= {result.limit:g} (red contour)", fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
-    return save_figure(fig, path)
 
 
-def plot_ranges(results, path) -> Path:
-    """Small multiples: worst dQ/Q0 across each asymmetry's range.
+def plot_ranges(results, path=None, *, fig: FigureBase | None = None) -> Figure:
+    """Small multiples: worst dQ/Q0 across each asymmetry's range, three to a row.
 
     Parameters
     ----------
     results : sequence of PermissibleRange
-    path : path-like
-        PNG file to write.
+    path : path-like, optional
+        PNG file to write as well.
+    fig : matplotlib.figure.Figure or matplotlib.figure.SubFigure, optional
+        An empty figure (or subfigure) to fill with the panels, one per range. By
+        default a new figure, closed once written to `path`.
 
     Returns
     -------
-    Path
-        The file written.
+    matplotlib.figure.Figure
+        The figure drawn (the top-level one of a subfigure).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from asymdyn import preset
+    >>> from asymdyn.vehicle.search.asymmetry import ParameterSpace, permissible_range
+    >>> from asymdyn.vehicle.track.scenarios import builtin_scenario
+    >>> space = ParameterSpace(preset("paper-9dof-asymmetric"), builtin_scenario("bump-left"))
+    >>> result = permissible_range(space, "bodies.body.cog.y", -0.6, 0.6, points=5)
+    >>> fig = plot_ranges([result])
+    >>> len(fig.axes)  # one panel shown, two hidden of the row
+    3
+    >>> plt.close(fig)
     """
     n = len(results)
     cols = 3
     rows = -(-n // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(13, 3.3 * rows), squeeze=False)
+    return draw_panels(lambda f: _ranges(f, results, rows, cols), fig, path, figsize=(13, 3.3 * rows), dpi=90)
+
+
+def _ranges(fig, results, rows: int, cols: int) -> None:
+    axes = fig.subplots(rows, cols, squeeze=False)
     for ax, r in zip(axes.ravel(), results):
         x, y = r.scan.values[:, 0], r.scan.worst_ratio
         ax.plot(x, y, ".-", ms=3)
@@ -118,7 +168,5 @@ def plot_ranges(results, path) -> Path:
         if r.label != "dQ/Q0":  # a rate spanning decades (random track)
             ax.set_yscale("log")
         ax.tick_params(labelsize=7)
-    for ax in axes.ravel()[n:]:
+    for ax in axes.ravel()[len(results) :]:
         ax.set_visible(False)
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=90)

@@ -192,12 +192,10 @@ def _static(job) -> dict:
     from asymdyn.report.carrier_plot import plot_carrier
     from asymdyn.report.page import png_base64
 
-    out = {"fig_forward": png_base64(lambda p: plot_carrier(job.forward.dataset, p, title="the file's programmes"))}
+    out = {"fig_forward": png_base64(plot_carrier, job.forward.dataset, title="the file's programmes")}
     sol = job.inverse
     if sol is not None and sol.forward is not None:
         out["fig_check"] = png_base64(
-            lambda p: plot_carrier(
-                sol.forward.dataset, p, prescribed=sol.prescribed, title="forward run (prescribed dashed)"
-            )
+            plot_carrier, sol.forward.dataset, prescribed=sol.prescribed, title="forward run (prescribed dashed)"
         )
     return out

@@ -7,20 +7,20 @@ nothing but the picture's geometry.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure, FigureBase
 
-from asymdyn.report.figures import save_figure
+from asymdyn.report.figures import draw_panels
 from asymdyn.report.geometry import displacement, levels, outline
 from asymdyn.vehicle.analysis.modal import Modes
 from asymdyn.vehicle.assemble import System
 from asymdyn.vehicle.model import GROUND
 
 
-def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3) -> Path:
-    """Draw every mode in 3D (undeformed grey, deformed in colour) and save a PNG.
+def plot_modes(modes: Modes, system: System, path=None, *, fig: FigureBase | None = None, columns: int = 3) -> Figure:
+    """Draw every mode in 3D (undeformed grey, deformed in colour), a grid of panels.
 
     The vertical axis shows body levels (not to scale) with the mode displacement
     exaggerated; the title of each panel gives the frequency and the mode's name.
@@ -30,22 +30,41 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
     modes : Modes
     system : System
         The assembled vehicle (body outlines, spring points).
-    path : path-like
-        PNG file to write.
+    path : path-like, optional
+        PNG file to write as well.
+    fig : matplotlib.figure.Figure or matplotlib.figure.SubFigure, optional
+        An empty figure (or subfigure) to fill with the grid of 3D panels, one per
+        mode, and the title. By default a new figure, closed once written to `path`.
     columns : int
         Panels per row.
 
     Returns
     -------
-    Path
-        The file written.
+    matplotlib.figure.Figure
+        The figure drawn (the top-level one of a subfigure).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from asymdyn import assemble, modes, preset
+    >>> system = assemble(preset("road-2axle"))
+    >>> m = modes(system)
+    >>> fig = plot_modes(m, system)
+    >>> len(fig.axes) == len(m.omega)
+    True
+    >>> plt.close(fig)
     """
+    rows = math.ceil(len(modes.omega) / columns)
+    return draw_panels(
+        lambda f: _modes(f, modes, system, rows, columns), fig, path, figsize=(5.2 * columns, 3.6 * rows), dpi=110
+    )
+
+
+def _modes(fig, modes: Modes, system: System, rows: int, columns: int) -> None:
     vehicle = system.vehicle
     level = levels(vehicle)
     outlines = {b.name: outline(vehicle, b) for b in vehicle.bodies}
     n = len(modes.omega)
-    rows = math.ceil(n / columns)
-    fig = plt.figure(figsize=(5.2 * columns, 3.6 * rows))
     span = np.ptp(np.vstack(list(outlines.values())), axis=0)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i in range(n):
@@ -77,5 +96,3 @@ def plot_modes(modes: Modes, system: System, path: str | Path, columns: int = 3)
         if i == 0:
             ax.legend(fontsize=6, loc="upper left")
     fig.suptitle(f"{vehicle.name}: natural modes (undeformed dashed)", fontsize=11)
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=110)

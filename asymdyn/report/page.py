@@ -49,15 +49,18 @@ window.addEventListener("load", function () {
 (what the browser tests read)."""
 
 
-def png_base64(draw, *args) -> str:
-    """Run a plotting function that writes a PNG path and return the PNG as base64.
+def png_base64(draw, *args, **kwargs) -> str:
+    """Run a plotting function, writing its PNG, and return the PNG as base64.
 
     Parameters
     ----------
     draw : callable
-        ``draw(*args, path)`` writes a PNG.
+        A ``plot_*`` function: ``draw(*args, path=..., **kwargs)`` writes a PNG to the
+        path (and closes the figure it made).
     *args
         Its arguments before the path.
+    **kwargs
+        Its keyword arguments (``title=...``).
 
     Returns
     -------
@@ -66,7 +69,7 @@ def png_base64(draw, *args) -> str:
     """
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / "fig.png"
-        draw(*args, p)
+        draw(*args, path=p, **kwargs)
         return base64.b64encode(p.read_bytes()).decode()
 
 

@@ -3,32 +3,51 @@ accelerations. Draws a :class:`asymdyn.vehicle.analysis.response.Response`, comp
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure, FigureBase
 
-from asymdyn.report.figures import save_figure
+from asymdyn.report.figures import draw_panels
 
 
-def plot_response(response, path: str | Path) -> Path:
+def plot_response(response, path=None, *, fig: FigureBase | None = None) -> Figure:
     """Three panels: track profiles, wheel loads against time, body accelerations.
 
     Parameters
     ----------
     response : Response
-    path : path-like
-        PNG file to write.
+        From :func:`asymdyn.simulate` with the figure's histories
+        (``outputs=asymdyn.vehicle.outputs.FIGURE_OUTPUTS``, or ``"all"``).
+    path : path-like, optional
+        PNG file to write as well.
+    fig : matplotlib.figure.Figure or matplotlib.figure.SubFigure, optional
+        An empty figure (or subfigure) to fill with the three panels, one above the
+        other. By default a new figure, closed once written to `path`.
 
     Returns
     -------
-    Path
-        The file written.
+    matplotlib.figure.Figure
+        The figure drawn (the top-level one of a subfigure).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from asymdyn import preset, simulate
+    >>> from asymdyn.vehicle.outputs import FIGURE_OUTPUTS
+    >>> from asymdyn.vehicle.track.scenarios import builtin_scenario
+    >>> r = simulate(preset("paper-9dof"), builtin_scenario("bump-left"), outputs=FIGURE_OUTPUTS)
+    >>> fig = plt.figure(figsize=(10, 10), layout="constrained")
+    >>> plot_response(r, fig=fig) is fig
+    True
+    >>> plt.close(fig)
     """
+    return draw_panels(lambda f: _response(f, response), fig, path, figsize=(10, 10))
+
+
+def _response(fig, response) -> None:
     ds = response.dataset
     sc = response.scenario
     a = response.assessment
-    fig, axes = plt.subplots(3, 1, figsize=(10, 10))
+    axes = fig.subplots(3, 1)
     s = np.linspace(float(ds.s_support.min()), float(ds.s_support.max()), 4000)
     ax = axes[0]
     ax.plot(s, 1e3 * sc.left.elevation(s), label="left (Y > 0)")
@@ -66,5 +85,3 @@ def plot_response(response, path: str | Path) -> Path:
     ax.set_xlabel("time (s)")
     ax.set_title("body accelerations")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=100)

@@ -176,7 +176,7 @@ def static_figures(job: MainJob) -> dict:
         "fig_response": png_base64(plot_response, job.response),
         "fig_ranges": png_base64(plot_ranges, list(job.ranges)),
         "fig_map": png_base64(plot_map, job.map),
-        "fig_modes": png_base64(lambda mm, s, p: plot_modes(mm, s, p), job.modes, job.system),
+        "fig_modes": png_base64(plot_modes, job.modes, job.system),
         "fig_random": png_base64(plot_ranges, list(job.random_ranges)) if job.random_ranges else "",
     }
 
