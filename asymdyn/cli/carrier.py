@@ -34,7 +34,7 @@ def carrier_group():
 
 @carrier_group.command("equations")
 @click.argument("carrier_file")
-@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 def carrier_equations_cmd(carrier_file, as_json):
     """K1, M1, I, J, F1, V and dV/dt (eq. 8 of the carrier paper) at the initial state."""
     from asymdyn import carrier

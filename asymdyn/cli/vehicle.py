@@ -70,7 +70,7 @@ def preset_cmd(name, output, list_):
 
 @click.command("modes", cls=Command)
 @click.argument("vehicle")
-@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 @click.option("--plot", callback=output_path("file", FIGURE_SUFFIXES), help="draw the mode shapes to a PNG file")
 def modes_cmd(vehicle, as_json, plot):
     """Natural frequencies, mode shapes, names and uncoupled groups."""
@@ -89,7 +89,7 @@ def modes_cmd(vehicle, as_json, plot):
 
 @click.command("static", cls=Command)
 @click.argument("vehicle")
-@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 def static_cmd(vehicle, as_json):
     """Static equilibrium: wheel loads and spring deflections."""
     st = static_state(vehicle_arg(vehicle))
@@ -329,7 +329,7 @@ def asymmetry_cmd(
 @click.command("simulate", cls=Command)
 @click.argument("vehicle")
 @click.argument("scenario")
-@click.option("--json", "as_json", is_flag=True, help="print JSON (SPEC shape)")
+@click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 @click.option("--out", "out_file", callback=output_path("file", (".nc",)), help="write the time histories to netCDF")
 @click.option(
     "--plot", callback=output_path("file", FIGURE_SUFFIXES), help="draw profiles, wheel loads, accelerations to a PNG"
