@@ -7,11 +7,16 @@ from __future__ import annotations
 
 from typing import Literal
 
-import scipy.constants
+#: The built-in vehicle of ``asymdyn run`` and ``preset`` (the paper's coach with an
+#: asymmetric load) and the built-in scenario of ``asymdyn run`` (a bump under the left wheels).
+DEFAULT_PRESET = "paper-9dof-asymmetric"
+DEFAULT_SCENARIO = "bump-left"
 
-#: Standard gravity, m/s^2 (CGPM 1901; ``scipy.constants.g``), for both jobs; a carrier
-#: file may give its own ``gravity`` vector.
-GRAVITY = float(scipy.constants.g)
+#: Standard gravity, m/s^2: the conventional value of the 3rd CGPM (1901), exact by
+#: definition (``scipy.constants.g``; written out so that the defaults import nothing
+#: heavy -- a test holds the two equal), for both halves; a carrier file may give its
+#: own ``gravity`` vector.
+GRAVITY = 9.80665
 
 #: EN 14363 limit of the wheel unloading dQ/Q0 (running on twisted track and in service).
 UNLOADING_LIMIT = 0.6

@@ -11,21 +11,33 @@ initial state; :func:`simulate` a :class:`CarrierResponse`; :func:`programmed_ro
 has ``to_dict()``.
 """
 
-from asymdyn.carrier.equations import (
-    CarrierSystem,
-    Equations,
-    GeneralizedForm,
-    StateEquations,
-    assemble,
-    generalized_form,
-    initial_equations,
-    screw_equations,
-    static_equilibrium,
-)
-from asymdyn.carrier.forward import CarrierResponse, simulate
-from asymdyn.carrier.inverse import InverseSolution, programmed_rotation
-from asymdyn.carrier.model import Carrier, carrier_from_dict, load_carrier
-from asymdyn.carrier.motion import Motion, load_motion
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from asymdyn import lazy
+
+#: Public name -> the module that defines it (loaded on first use).
+SOURCES = {
+    "CarrierSystem": "asymdyn.carrier.equations",
+    "Equations": "asymdyn.carrier.equations",
+    "GeneralizedForm": "asymdyn.carrier.equations",
+    "StateEquations": "asymdyn.carrier.equations",
+    "assemble": "asymdyn.carrier.equations",
+    "generalized_form": "asymdyn.carrier.equations",
+    "initial_equations": "asymdyn.carrier.equations",
+    "screw_equations": "asymdyn.carrier.equations",
+    "static_equilibrium": "asymdyn.carrier.equations",
+    "CarrierResponse": "asymdyn.carrier.forward",
+    "simulate": "asymdyn.carrier.forward",
+    "InverseSolution": "asymdyn.carrier.inverse",
+    "programmed_rotation": "asymdyn.carrier.inverse",
+    "Carrier": "asymdyn.carrier.model",
+    "carrier_from_dict": "asymdyn.carrier.model",
+    "load_carrier": "asymdyn.carrier.model",
+    "Motion": "asymdyn.carrier.motion",
+    "load_motion": "asymdyn.carrier.motion",
+}
 
 __all__ = [
     "Carrier",
@@ -47,3 +59,22 @@ __all__ = [
     "simulate",
     "static_equilibrium",
 ]
+
+__getattr__, __dir__ = lazy.exports(__name__, SOURCES)
+
+if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from asymdyn.carrier.equations import (
+        CarrierSystem,
+        Equations,
+        GeneralizedForm,
+        StateEquations,
+        assemble,
+        generalized_form,
+        initial_equations,
+        screw_equations,
+        static_equilibrium,
+    )
+    from asymdyn.carrier.forward import CarrierResponse, simulate
+    from asymdyn.carrier.inverse import InverseSolution, programmed_rotation
+    from asymdyn.carrier.model import Carrier, carrier_from_dict, load_carrier
+    from asymdyn.carrier.motion import Motion, load_motion

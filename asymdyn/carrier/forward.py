@@ -18,6 +18,7 @@ import numpy as np
 import xarray as xr
 from scipy.integrate import solve_ivp
 
+from asymdyn.budget import check_memory
 from asymdyn.carrier.equations import (
     E1_BLOCK,
     F_SPIN,
@@ -35,7 +36,6 @@ from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
 from asymdyn.rigid.rotation import angles_from_matrix, orientation
 from asymdyn.rigid.spatial import cross, force_cross, matvec
-from asymdyn.validation import check_memory
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:

@@ -48,6 +48,7 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import BPoly, PPoly
 
+from asymdyn.budget import check_memory
 from asymdyn.carrier.collocation import (
     GaussTableau,
     HorizonSettings,
@@ -66,7 +67,6 @@ from asymdyn.defaults import CARRIER_ATOL, INVERSE_RTOL
 from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
 from asymdyn.rigid.rotation import kinematic_matrices, singular
-from asymdyn.validation import check_memory
 
 RTOL_FLOOR = 1e-12  # the smallest rtol: the equations' residual reaches ~1e-15 of max |P| at best
 

@@ -45,7 +45,7 @@ def cli(max_memory):
     Mekh. 51(5), 1987; the carrier paper).
     """
     if max_memory is not None:
-        from asymdyn.validation import memory_budget
+        from asymdyn.budget import memory_budget
 
         memory_budget(max_memory)
 
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> None:
     road-2axle
     exit 0
     """
-    from asymdyn.validation import BUDGET
+    from asymdyn.budget import BUDGET
 
     budget = BUDGET.set(None)  # --max-memory holds for this call only
     try:

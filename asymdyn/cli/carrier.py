@@ -6,7 +6,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
-import numpy as np
 
 from asymdyn.cli.console import draw, emit_json, err, file_backend, out, progress
 from asymdyn.cli.options import (
@@ -37,6 +36,8 @@ def carrier_group():
 @click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 def carrier_equations_cmd(carrier_file, as_json):
     """K1, M1, I, J, F1, V and dV/dt (eq. 8 of the carrier paper) at the initial state."""
+    import numpy as np
+
     from asymdyn import carrier
 
     doc = carrier.initial_equations(carrier.load_carrier(carrier_file)).to_dict()

@@ -22,7 +22,6 @@ import click
 
 from asymdyn.defaults import INVERSE_RTOL, Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
-from asymdyn.units import LENGTH, to_si
 
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 """The files a ``--plot`` may write (matplotlib picks the format from the suffix)."""
@@ -156,74 +155,6 @@ def flag_for(field: str, ctx: click.Context | None, set_only: bool = True) -> st
                 if match(p) and not (set_only and c.params.get(p.name) is None):
                     return flag(p) if isinstance(p, click.Option) else p.human_readable_name
     return None
-
-
-# -- the arguments VEHICLE and SCENARIO -----------------------------------------------
-def _resolve(spec: str, what: str, builtin_names, builtin, load):
-    """A file if one exists at `spec`, else the built-in of that name."""
-    if Path(spec).exists():
-        return load(spec)
-    if spec in builtin_names():
-        return builtin(spec)
-    raise InputError(what, f"{spec!r}: no such file, nor a built-in one ({', '.join(builtin_names())})")
-
-
-def vehicle_arg(spec: str):
-    """VEHICLE: a vehicle file, or the name of a preset.
-
-    Parameters
-    ----------
-    spec : str
-
-    Returns
-    -------
-    Vehicle
-
-    Examples
-    --------
-    >>> vehicle_arg("road-2axle").name
-    'road-2axle'
-    """
-    from asymdyn.vehicle import presets
-    from asymdyn.vehicle.files import load_vehicle
-
-    return _resolve(spec, "VEHICLE", presets.preset_names, presets.preset, load_vehicle)
-
-
-def scenario_arg(spec: str, vehicle=None):
-    """SCENARIO: a scenario file, or the name of a built-in scenario -- whose output
-    points, the coach's, are fitted to `vehicle`'s body where they miss it
-    (:func:`~asymdyn.vehicle.track.scenarios.fitted_to`; said on stderr).
-
-    Parameters
-    ----------
-    spec : str
-    vehicle : Vehicle, optional
-        The vehicle a built-in scenario's points are fitted to.
-
-    Returns
-    -------
-    Scenario
-
-    Examples
-    --------
-    >>> scenario_arg("bump-left").left.shape
-    'cosine-bump'
-    """
-    from asymdyn.cli.console import err
-    from asymdyn.vehicle.track import scenarios
-    from asymdyn.vehicle.track.scenario import load_scenario
-
-    sc = _resolve(spec, "SCENARIO", scenarios.scenario_names, scenarios.builtin_scenario, load_scenario)
-    if vehicle is not None and not Path(spec).exists():
-        fitted = scenarios.fitted_to(sc, vehicle)
-        if fitted is not sc:
-            where = ", ".join(f"{p.body}@{p.at[0]:g},{p.at[1]:g}" for p in fitted.output.points)
-            err.print(
-                f"the built-in scenario's output points are the coach's; on {vehicle.name}: {where}", markup=False
-            )
-        sc = fitted
-    return sc
 
 
 # -- checks of flag values, before any work -------------------------------------------
@@ -431,6 +362,8 @@ def parse_length(text: str) -> float:
     10000.0
     """
     try:
+        from asymdyn.units import LENGTH, to_si
+
         length_m = to_si(text, LENGTH)
     except ValueError as exc:
         raise InputError("--length", f"expected a length such as '10 km', got {text!r} ({exc})") from None

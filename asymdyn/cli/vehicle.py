@@ -9,6 +9,7 @@ import math
 
 import click
 
+from asymdyn.cli.arguments import CriterionChoice, scenario_arg, vehicle_arg
 from asymdyn.cli.console import draw, emit_json, err, file_backend, out, progress
 from asymdyn.cli.options import (
     FIGURE_SUFFIXES,
@@ -21,19 +22,11 @@ from asymdyn.cli.options import (
     parse_length,
     reference_option,
     report_option,
-    scenario_arg,
     static_option,
     unsprung_option,
-    vehicle_arg,
 )
-from asymdyn.defaults import MAP_POINTS, MONTE_CARLO_SETTLE_S, RANGE_POINTS
+from asymdyn.defaults import DEFAULT_PRESET, MAP_POINTS, MONTE_CARLO_SETTLE_S, RANGE_POINTS
 from asymdyn.errors import InputError
-from asymdyn.report import tables
-from asymdyn.vehicle import presets
-from asymdyn.vehicle.analysis.modal import group_coupling, modes
-from asymdyn.vehicle.analysis.static import static_state
-from asymdyn.vehicle.assemble import assemble
-from asymdyn.vehicle.safety.criteria import CRITERIA, get_criterion
 
 
 def _risk(risk: str | None, length: str) -> float:
@@ -56,6 +49,8 @@ def _risk(risk: str | None, length: str) -> float:
 @click.option("--list", "list_", is_flag=True, help="list the presets")
 def preset_cmd(name, output, list_):
     """Write a built-in vehicle as a TOML file to edit."""
+    from asymdyn.vehicle import presets
+
     if list_ or not name:
         for p in presets.preset_names():
             click.echo(p)
@@ -74,12 +69,17 @@ def preset_cmd(name, output, list_):
 @click.option("--plot", callback=output_path("file", FIGURE_SUFFIXES), help="draw the mode shapes to a PNG file")
 def modes_cmd(vehicle, as_json, plot):
     """Natural frequencies, mode shapes, names and uncoupled groups."""
+    from asymdyn.report import tables
+    from asymdyn.vehicle.analysis.modal import modes
+    from asymdyn.vehicle.assemble import assemble
+
     v = vehicle_arg(vehicle)
     system = assemble(v)
     m = modes(system)
-    from asymdyn.report.modes_plot import plot_modes
+    if plot:
+        from asymdyn.report.modes_plot import plot_modes
 
-    draw(plot, lambda path: plot_modes(m, system, path))
+        draw(plot, lambda path: plot_modes(m, system, path))
     if as_json:
         emit_json(m.to_dict())
         return
@@ -92,6 +92,9 @@ def modes_cmd(vehicle, as_json, plot):
 @click.option("--json", "as_json", is_flag=True, help="print JSON (the document of docs/commands.md)")
 def static_cmd(vehicle, as_json):
     """Static equilibrium: wheel loads and spring deflections."""
+    from asymdyn.report import tables
+    from asymdyn.vehicle.analysis.static import static_state
+
     st = static_state(vehicle_arg(vehicle))
     if as_json:
         emit_json(st.to_dict())
@@ -131,6 +134,7 @@ def laplace_cmd(vehicle, as_json):
     coefficients, natural frequencies with multiplicity, and the partial-fraction table
     L_ji,k (eqs. 15-26 of "Analytic Solution of the Motion Equations of the Rolling Stock
     Chassis Incorporating the Effect of Asymmetry and Kinematics Excitation")."""
+    from asymdyn.report import tables
     from asymdyn.vehicle.analysis.laplace import laplace_route
 
     with err.status("exact characteristic polynomial and partial fractions (SymPy) ..."):
@@ -161,7 +165,9 @@ def laplace_cmd(vehicle, as_json):
 def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
     """Frequency response from the left and right profile at a speed."""
     from asymdyn import units
+    from asymdyn.report import tables
     from asymdyn.vehicle.analysis.frequency import profile_response
+    from asymdyn.vehicle.assemble import assemble
 
     v = vehicle_arg(vehicle)
     try:
@@ -213,7 +219,7 @@ def frf_cmd(vehicle, speed, names, fmin, fmax, as_json, plot):
 )
 @click.option(
     "--criterion",
-    type=click.Choice(sorted(CRITERIA)),
+    type=CriterionChoice(),
     default="unloading",
     show_default=True,
     help="safety criterion (unloading: EN 14363 dQ/Q0)",
@@ -262,6 +268,7 @@ def asymmetry_cmd(
     SCENARIO is a scenario file or a built-in one; the twist criterion (a static test)
     needs none.
     """
+    from asymdyn.vehicle.safety.criteria import CRITERIA, get_criterion
     from asymdyn.vehicle.search.asymmetry import asymmetry_map, map_grid, permissible_range, range_grid
     from asymdyn.vehicle.search.sweep import run_sweep
     from asymdyn.vehicle.search.variants import ParameterSpace
@@ -349,6 +356,8 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, n
 
     SCENARIO is a scenario TOML file or a built-in one (bump-left, twist).
     """
+    from asymdyn.report import tables
+
     if stream and plot:
         raise InputError("--plot", "a streamed run keeps no histories to draw (drop --stream)")
     if plot:  # the figure needs the histories: refused by the memory budget rather than streamed
@@ -416,6 +425,7 @@ def simulate_cmd(vehicle, scenario, as_json, out_file, plot, limit, reference, n
 )
 def twist_cmd(vehicle, as_json, plot, limit, reference, body_twist, bogie_twist):
     """The EN 14363 twist test: static wheel loads on a twisted track, dQ/Q0 against the limit."""
+    from asymdyn.report import tables
     from asymdyn.vehicle.analysis.twist import twist_test
 
     result = twist_test(vehicle_arg(vehicle), reference, limit, body_twist, bogie_twist)
@@ -499,6 +509,7 @@ def random_cmd(
 
     SCENARIO must have random profiles (iso8608, fra, ore-b176).
     """
+    from asymdyn.report import tables
     from asymdyn.vehicle.analysis.spectral import wheel_load_statistics
 
     length_m = parse_length(length)
@@ -536,7 +547,7 @@ def random_cmd(
 
 
 @click.command("run", cls=Command)
-@click.argument("vehicle", required=False, default=presets.DEFAULT)
+@click.argument("vehicle", required=False, default=DEFAULT_PRESET)
 @click.argument("scenario", required=False, default="bump-left")
 @report_option("report")
 @limit_option()
@@ -548,8 +559,10 @@ def run_cmd(vehicle, scenario, report_dir, limit, reference, no_unsprung, static
     wheels): modes and groups, static wheel loads, the response and its safety
     verdict, the permissible range of each asymmetry and a two-asymmetry map,
     printed and written as a self-contained HTML report."""
+    from asymdyn.report import tables
     from asymdyn.report.page import write_report
     from asymdyn.report.vehicle_html import TEMPLATE, report_context
+    from asymdyn.vehicle.analysis.modal import group_coupling
     from asymdyn.vehicle.job import main_job
 
     v = vehicle_arg(vehicle)

@@ -8,6 +8,7 @@ rolling-stock paper): +phix lowers the left side, +phiy raises the front.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from rich.markup import escape
@@ -16,16 +17,18 @@ from rich.table import Table
 from rich.text import Text
 
 from asymdyn.defaults import RANDOM_RISK_PER_KM
-from asymdyn.vehicle.analysis.comfort import PointComfort
-from asymdyn.vehicle.analysis.frequency import ProfileFRF
-from asymdyn.vehicle.analysis.laplace import LaplaceRoute
-from asymdyn.vehicle.analysis.modal import Modes
-from asymdyn.vehicle.analysis.spectral import MonteCarloEstimate, RandomTrackStatistics
-from asymdyn.vehicle.analysis.static import StaticState
-from asymdyn.vehicle.analysis.twist import TwistTest
-from asymdyn.vehicle.job import MainJob
-from asymdyn.vehicle.safety.assessment import Assessment
-from asymdyn.vehicle.search.asymmetry import PermissibleRange
+
+if TYPE_CHECKING:  # result types, named for type checkers only: a table draws what it is given
+    from asymdyn.vehicle.analysis.comfort import PointComfort
+    from asymdyn.vehicle.analysis.frequency import ProfileFRF
+    from asymdyn.vehicle.analysis.laplace import LaplaceRoute
+    from asymdyn.vehicle.analysis.modal import Modes
+    from asymdyn.vehicle.analysis.spectral import MonteCarloEstimate, RandomTrackStatistics
+    from asymdyn.vehicle.analysis.static import StaticState
+    from asymdyn.vehicle.analysis.twist import TwistTest
+    from asymdyn.vehicle.job import MainJob
+    from asymdyn.vehicle.safety.assessment import Assessment
+    from asymdyn.vehicle.search.asymmetry import PermissibleRange
 
 ROLLING_STOCK_PAPER = (
     "Analytic Solution of the Motion Equations of the Rolling Stock Chassis Incorporating the Effect of "

@@ -36,8 +36,9 @@ Every result has ``to_dict()``, the JSON of the command line.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from asymdyn import lazy
 
 #: Public name -> the module that defines it.
 SOURCES = {
@@ -147,33 +148,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """A public name, its module imported on first use (PEP 562).
-
-    Parameters
-    ----------
-    name : str
-
-    Returns
-    -------
-    object
-
-    Examples
-    --------
-    >>> from asymdyn.vehicle import preset, static_state
-    >>> round(static_state(preset("paper-9dof")).total_weight_n / 9.80665) == 32000 + 2 * 2615 + 8 * 906.5  # kg
-    True
-    """
-    if name not in SOURCES:
-        raise AttributeError(f"module 'asymdyn.vehicle' has no attribute {name!r}")
-    value = getattr(importlib.import_module(SOURCES[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
-
+__getattr__, __dir__ = lazy.exports(__name__, SOURCES)
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
     from asymdyn.vehicle.analysis.frequency import profile_response

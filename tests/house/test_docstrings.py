@@ -73,7 +73,11 @@ def problems(qualname, obj) -> list[str]:
     missing = [n for n in names if n not in documented]
     if missing:
         out.append(f"{qualname}: Parameters does not name {missing}")
-    hints = typing.get_type_hints(func) if func.__annotations__ else {}
+    try:
+        hints = typing.get_type_hints(func) if func.__annotations__ else {}
+    except NameError:  # a type named for type checkers only (TYPE_CHECKING, kept off the import path)
+        raw = func.__annotations__.get("return", inspect.Signature.empty)
+        hints = {"return": None if raw == "None" else raw}
     returns = hints.get("return", inspect.Signature.empty)
     if returns not in (None, type(None)) and not (parsed["Returns"] or parsed["Yields"]):
         if not (returns is inspect.Signature.empty and "return" not in inspect.getsource(func).split('"""')[-1]):

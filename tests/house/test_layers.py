@@ -2,7 +2,7 @@
 import points down the stages -- function-level imports and ``TYPE_CHECKING`` blocks
 counted, since a circle closed inside a function is a circle all the same.
 
-The house (errors, units, io, validation, defaults, resources, compiled, parallel, records,
+The house (errors, units, io, validation, budget, defaults, resources, compiled, parallel, records, lazy,
 rigid/) imports only the house. The vehicle half imports the house and its own earlier
 stages: description (model, files, parameters, presets, geometry) <- track/ <- the
 assembled system (assemble, outputs, lagrange) <- safety/ <- analysis/ <- search/ <-
@@ -17,7 +17,20 @@ import asymdyn
 
 PACKAGE = Path(asymdyn.__file__).parent
 
-HOUSE = {"errors", "units", "io", "validation", "defaults", "resources", "compiled", "parallel", "records", "rigid"}
+HOUSE = {
+    "errors",
+    "units",
+    "io",
+    "validation",
+    "budget",
+    "defaults",
+    "resources",
+    "compiled",
+    "parallel",
+    "records",
+    "lazy",
+    "rigid",
+}
 VEHICLE_STAGES = [
     {"model", "files", "parameters", "presets", "geometry"},
     {"track"},

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from asymdyn.budget import fits_memory
 from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
 from asymdyn.io import write_atomic
-from asymdyn.validation import fits_memory
 from asymdyn.vehicle.analysis.comfort import PointComfort
 from asymdyn.vehicle.analysis.foh import check_time_step, modal_outputs
 from asymdyn.vehicle.analysis.stream import RunningSummary
@@ -126,7 +126,7 @@ def simulate(
         Keep no histories, only a running summary (:mod:`asymdyn.vehicle.analysis.stream`):
         the same extremes and verdict, exceedance counts, load histograms and spectral
         comfort figures, in memory that does not grow with the run. Default: stream
-        when the histories would not fit the memory budget (:func:`asymdyn.validation.memory_budget`).
+        when the histories would not fit the memory budget (:func:`asymdyn.budget.memory_budget`).
 
     Returns
     -------

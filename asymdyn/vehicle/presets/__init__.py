@@ -11,9 +11,10 @@ import os
 from pathlib import Path
 
 from asymdyn import resources
+from asymdyn.defaults import DEFAULT_PRESET
 from asymdyn.io import parse_toml, write_atomic
 
-DEFAULT = "paper-9dof-asymmetric"
+DEFAULT = DEFAULT_PRESET
 
 
 def preset_names() -> tuple[str, ...]:

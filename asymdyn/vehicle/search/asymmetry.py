@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from asymdyn.budget import check_memory
 from asymdyn.defaults import Q0_REFERENCE, RANGE_POINTS
 from asymdyn.errors import InputError
-from asymdyn.validation import check_memory
 from asymdyn.vehicle.safety.criteria import Criterion, get_criterion, is_safe
 from asymdyn.vehicle.search.routes import evaluate
 from asymdyn.vehicle.search.variants import ParameterSpace, VariantTable

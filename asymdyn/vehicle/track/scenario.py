@@ -13,11 +13,12 @@ from pathlib import Path
 import numpy as np
 from pydantic import PrivateAttr, ValidationError, model_validator
 
+from asymdyn.budget import check_memory
 from asymdyn.defaults import RUN_OUT_M
 from asymdyn.errors import InputError
 from asymdyn.io import read_toml
 from asymdyn.units import Duration, Length, Speed
-from asymdyn.validation import Frozen, check_memory, input_error
+from asymdyn.validation import Frozen, input_error
 from asymdyn.vehicle.track.profiles import SHAPES, Profile
 
 

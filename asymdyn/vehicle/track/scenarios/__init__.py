@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from asymdyn import resources
+from asymdyn.defaults import DEFAULT_SCENARIO
 from asymdyn.io import parse_toml
 
-DEFAULT = "bump-left"
+DEFAULT = DEFAULT_SCENARIO
 
 
 def scenario_names() -> tuple[str, ...]:
