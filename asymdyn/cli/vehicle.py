@@ -513,8 +513,11 @@ def random_cmd(
     from asymdyn.vehicle.analysis.spectral import wheel_load_statistics
 
     length_m = parse_length(length)
-    if not (math.isfinite(seconds) and seconds > 5.0):
-        raise InputError("--seconds", f"must be > 5 s (the first 5 s of each run settle), got {seconds!r}")
+    if not (math.isfinite(seconds) and seconds > MONTE_CARLO_SETTLE_S):
+        raise InputError(
+            "--seconds",
+            f"must be > {MONTE_CARLO_SETTLE_S:g} s (the first {MONTE_CARLO_SETTLE_S:g} s of each run settle), got {seconds!r}",
+        )
     if workers is not None and scheduler:
         raise InputError("--workers", "give --workers (a local cluster) or --scheduler (an existing one), not both")
     v, sc = vehicle_arg(vehicle), scenario_arg(scenario)
