@@ -6,6 +6,7 @@ with a few renames -- instead of copying every field by hand.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -69,3 +70,30 @@ def as_record(obj: Any, rename: Mapping[str, str] | None = None, drop: tuple[str
     return {
         rename.get(f.name, f.name): plain(getattr(obj, f.name)) for f in dataclasses.fields(obj) if f.name not in drop
     }
+
+
+def json_safe(value: Any) -> Any:
+    """A document JSON can hold: NaN and infinities (a figure that could not be evaluated,
+    an instant that does not exist) become ``null``; everything else as :func:`plain`.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+
+    Examples
+    --------
+    >>> json_safe({"t_worst_s": float("nan"), "rate": [1.0, float("inf")], "name": "1L"})
+    {'t_worst_s': None, 'rate': [1.0, None], 'name': '1L'}
+    """
+    value = plain(value)
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

@@ -21,7 +21,9 @@ err = Console(stderr=True, highlight=False)
 
 
 def emit_json(doc: dict) -> None:
-    """Print a result's document as indented JSON on stdout.
+    """Print a result's document as indented JSON on stdout -- always valid JSON: a NaN
+    or an infinity (a figure that does not exist) is written ``null``
+    (:func:`asymdyn.records.json_safe`).
 
     Parameters
     ----------
@@ -35,7 +37,9 @@ def emit_json(doc: dict) -> None:
       "a": 1
     }
     """
-    click.echo(json.dumps(doc, indent=2))
+    from asymdyn.records import json_safe
+
+    click.echo(json.dumps(json_safe(doc), indent=2, allow_nan=False))
 
 
 def file_backend() -> None:

@@ -230,3 +230,24 @@ def test_help_names_the_papers_by_title(capsys):
     assert "seed" not in out
     out, _ = run_cli(["carrier", "--help"], capsys)
     assert "Prikl. Mat. Mekh. 51(5), 1987" in out and "seed" not in out
+
+
+def strict_json(text: str):
+    """JSON as the standard has it: NaN and Infinity are not JSON (Python's json would read them)."""
+
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_on_exit_0_is_valid_json(capsys):
+    """The random criterion has no worst instant: its t_worst_s and s_worst_m are null, not NaN."""
+    args = ["asymmetry", "paper-9dof-asymmetric", "examples/vehicles/random-track.toml", "--criterion", "random"]
+    args += ["--risk", "1e-4/km", "--param", "bodies.body.cog.y", "--range", "-0.3", "0.3", "--grid", "5", "--json"]
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    assert exc.value.code == 0
+    doc = strict_json(capsys.readouterr().out)
+    assert [c["t_worst_s"] for c in doc["critical"]] == [None, None]
+    assert all(isinstance(c["value"], float) for c in doc["critical"])
