@@ -32,10 +32,10 @@ import time
 import numpy as np
 import scipy.linalg
 import scipy.signal
+from bench_sweep import lsim_loop  # the same per-variant loop as the sweep benchmark
 
 import asymdyn
 from asymdyn import assemble, preset
-from asymdyn.vehicle.assemble import assemble_batch
 from asymdyn.vehicle.model import GROUND, Spring, Vehicle
 from asymdyn.vehicle.search.routes import evaluate
 from asymdyn.vehicle.search.variants import ParameterSpace
@@ -105,26 +105,6 @@ def lsim_reference(s, t, h):
     return time.perf_counter() - t0
 
 
-def lsim_search(space, values, t, h, hd):
-    """Per-variant assembly and lsim with the wheel-load outputs (bench_sweep.py's loop)."""
-    top = space.top
-    vv = space.vehicle_values([PATH], values)
-    for b in range(len(values)):
-        m = assemble_batch(space.vehicle, vv[b], top.layout)
-        M, C, K = m.M[0], m.C[0], m.K[0]
-        A_s, k, A_d, c = m.spring_rows[0], m.k[0], m.damper_rows[0], m.c[0]
-        Bk, Bc = A_s.T @ (k[:, None] * top.S), A_d.T @ (c[:, None] * top.Sd)
-        n, ns = len(M), Bk.shape[1]
-        Mi = np.linalg.inv(M)
-        A = np.block([[np.zeros((n, n)), Mi], [-K, -C @ Mi]])
-        B = np.hstack([np.vstack([Mi @ Bc, Bk - C @ Mi @ Bc]), np.zeros((2 * n, ns))])
-        Gk, Gc = top.Ws * k, top.Wd * c
-        Cm = np.hstack([-Gk @ A_s, -Gc @ A_d @ Mi])
-        Dm = np.hstack([Gk @ top.S - Gc @ A_d @ Mi @ Bc, Gc @ top.Sd])
-        x0 = np.concatenate([np.zeros(n), -Bc @ h[0]])
-        scipy.signal.lsim(scipy.signal.StateSpace(A, B, Cm, Dm), np.hstack([h, hd]), t, X0=x0)
-
-
 def measure(k: int, base, duration: float) -> dict:
     v = train(k)
     sc = fitted_to(base, v).model_copy(update={"duration": duration})
@@ -156,7 +136,7 @@ def measure(k: int, base, duration: float) -> dict:
     Xs = np.array([x.at[0] for x in top.supports])
     h, hd, _ = support_inputs(with_extent(sc, Xs.min() - 1, sc.speed * t[-1] + Xs.max() + 1), top.supports, t)
     t0 = time.perf_counter()
-    lsim_search(space, values[:LSIM_VARIANTS], t, h, hd)
+    lsim_loop(space, values[:LSIM_VARIANTS], t, h, hd, paths=[PATH])
     row["search_ref"] = (time.perf_counter() - t0) * VARIANTS / LSIM_VARIANTS
     return row
 

@@ -24,13 +24,14 @@ from asymdyn.vehicle.track.scenarios import builtin_scenario
 PATHS = ["bodies.body.cog.y", "secondary.lr_ratio"]
 
 
-def lsim_loop(space, values, t, h, hd):
+def lsim_loop(space, values, t, h, hd, paths=PATHS):
     """The obvious alternative: one state-space model and one lsim call per variant, the same
-    model (state q, p = M q' - B_c h; inputs h and h') and the same first-order hold."""
+    model (state q, p = M q' - B_c h; inputs h and h') and the same first-order hold;
+    `values` are those of `paths` (bench_scaling.py reuses it)."""
     from asymdyn.vehicle.assemble import assemble_batch
 
     top = space.top
-    vv = space.vehicle_values(PATHS, values)
+    vv = space.vehicle_values(paths, values)
     out = np.empty((len(values), len(top.wheels)))
     for b in range(len(values)):
         m = assemble_batch(space.vehicle, vv[b], top.layout)

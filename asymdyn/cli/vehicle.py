@@ -268,10 +268,10 @@ def asymmetry_cmd(
     SCENARIO is a scenario file or a built-in one; the twist criterion (a static test)
     needs none.
     """
-    from asymdyn.vehicle.safety.criteria import CRITERIA, get_criterion
+    from asymdyn.vehicle.safety.criteria import get_criterion
     from asymdyn.vehicle.search.asymmetry import asymmetry_map, map_grid, permissible_range, range_grid
     from asymdyn.vehicle.search.sweep import run_sweep
-    from asymdyn.vehicle.search.variants import ParameterSpace
+    from asymdyn.vehicle.search.variants import ParameterSpace, check_paths_for
     from asymdyn.vehicle.track.scenario import level_track
 
     if resume and not out_dir:
@@ -282,26 +282,20 @@ def asymmetry_cmd(
         raise InputError("--range", f"give one --range per --param ({len(params)} params, {len(ranges)} ranges)")
     if len(params) > 2:
         raise InputError("--param", "at most two parameters (a range or a map)")
-    static = CRITERIA[criterion].route == "static"
-    if scenario is None and not static:
+    kind = get_criterion(criterion)  # its route says whether it needs a scenario
+    if scenario is None and kind.needs_scenario:
         raise InputError("SCENARIO", f"the {criterion} criterion runs the vehicle over a scenario: give one")
-    scenario_only = [p for p in params if p in ("speed", "excitation.lr_ratio") or p.startswith(("left.", "right."))]
-    if static and scenario_only:
-        raise InputError(
-            "--param",
-            f"{scenario_only[0]} belongs to the scenario; the {criterion} criterion is a "
-            "static test with no scenario: vary the vehicle's numbers (bodies..., springs...)",
-        )
+    check_paths_for(kind, params)
     sc = scenario_arg(scenario) if scenario is not None else level_track()
     space = ParameterSpace(vehicle_arg(vehicle), sc, unsprung=not no_unsprung, contact=contact)
     for p in params:
         space.check(p)
     if criterion == "random":  # the risk is its limit; --limit the dQ/Q0 level counted
-        crit = get_criterion(criterion, limit=_risk(risk, length), level=limit, reference=reference)
+        crit = get_criterion(kind, limit=_risk(risk, length), level=limit, reference=reference)
     elif risk is not None:
         raise InputError("--risk", f"belongs to --criterion random, not {criterion}")
     else:
-        crit = get_criterion(criterion, limit=limit, reference=reference)
+        crit = get_criterion(kind, limit=limit, reference=reference)
 
     def sweep(paths, values):
         """The variants, stored and resumed as asked, with a bar unless JSON is printed."""

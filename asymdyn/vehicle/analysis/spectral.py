@@ -245,7 +245,7 @@ def gaussian_figures(f, G, Qs, Q0, limit: float, speed: float, length_m: float) 
     """
     m0, m2, m4 = spectral_moments(f, G)
     sigma = np.sqrt(m0)
-    nu0 = np.sqrt(m2 / m0) / (2 * np.pi)
+    nu0 = rice_rate(m0, m2, np.zeros_like(m0))  # the rate at the mean: the up-crossing rate
     rate = rice_rate(m0, m2, Qs - (1 - limit) * Q0)  # the level lies Qs - (1 - limit) Q0 below the mean
     T = length_m / speed
     lnT = np.sqrt(2 * np.log(np.maximum(nu0 * T, math.e)))  # Davenport needs nu0 T > 1

@@ -38,7 +38,7 @@ import numpy.typing as npt
 
 from asymdyn.defaults import Q0_REFERENCE, UNLOADING_LIMIT
 from asymdyn.errors import InputError
-from asymdyn.vehicle.safety.loads import LoadSpectra, Reference, WheelLoadExtremes, rice_rate
+from asymdyn.vehicle.safety.loads import LoadSpectra, Reference, WheelLoadExtremes, reference_load, rice_rate
 
 Route = Literal["time", "static", "spectral"]
 
@@ -91,7 +91,7 @@ class Criterion:
         -------
         ndarray
         """
-        return figures.reference_load(self.reference)
+        return reference_load(figures.static_load, figures.positions, self.reference)
 
     def settings(self) -> dict[str, Any]:
         """The settings of its evaluation: every field but ``limit`` and ``reference``.

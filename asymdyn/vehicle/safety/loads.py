@@ -140,19 +140,6 @@ class LoadSpectra:
     m4: np.ndarray
     speed: float
 
-    def reference_load(self, reference: Reference) -> np.ndarray:
-        """Q0 of a ratio (:func:`reference_load`).
-
-        Parameters
-        ----------
-        reference : {"wheel", "axle"}
-
-        Returns
-        -------
-        ndarray (B, n_wheels)
-        """
-        return reference_load(self.static_load, self.positions, reference)
-
 
 @dataclass(frozen=True)
 class WheelLoadExtremes:
@@ -206,19 +193,6 @@ class WheelLoadExtremes:
             loads.argmin(axis=0)[None],
             loads.argmax(axis=0)[None],
         )
-
-    def reference_load(self, reference: Reference) -> np.ndarray:
-        """Q0 of a ratio: the wheel's own static load, or the mean of its axle's wheels.
-
-        Parameters
-        ----------
-        reference : {"wheel", "axle"}
-
-        Returns
-        -------
-        ndarray (B, n_wheels)
-        """
-        return reference_load(self.static_load, self.positions, reference)
 
     @property
     def contact_lost(self) -> np.ndarray:

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from asymdyn.defaults import BATCH_SUB, SPECTRAL_BATCH
-from asymdyn.errors import InputError
 from asymdyn.vehicle.analysis.batch import wheel_load_extremes, wheel_load_spectra
 from asymdyn.vehicle.analysis.spectral import check_random, frequency_grid, spectral_moments
 from asymdyn.vehicle.analysis.twist import twisted_extremes
@@ -37,6 +36,8 @@ from asymdyn.vehicle.search.variants import (
     FigureRecorder,
     ParameterSpace,
     VariantTable,
+    belongs_to_scenario,
+    check_paths_for,
     input_groups,
     support_position_columns,
 )
@@ -244,17 +245,12 @@ def evaluate(
     criterion = get_criterion(criterion)
     threads = threads or len(os.sched_getaffinity(0))
     paths = tuple(paths)
+    check_paths_for(criterion, paths)
     for p in paths:
         space.check(p)
     values = np.atleast_2d(np.asarray(values, dtype=float))
     vvals = space.vehicle_values(paths, values)
     reasons = np.array(space.invalid(vvals, paths, values), dtype=object)
-    sc_cols = [j for j, p in enumerate(paths) if p in space.scenario_paths or p == "excitation.lr_ratio"]
-    if sc_cols and not criterion.needs_scenario:
-        raise InputError(
-            "path",
-            f"{paths[sc_cols[0]]} belongs to the scenario; the {criterion.name} criterion "
-            "is a static test with no scenario: vary the vehicle's numbers",
-        )
+    sc_cols = [j for j, p in enumerate(paths) if belongs_to_scenario(p)]
     route = ROUTES[criterion.route]
     return route(space, criterion, Variants(paths, values, vvals, reasons, sc_cols), progress, threads)

@@ -34,6 +34,49 @@ from asymdyn.vehicle.track.scenario import Scenario, right_like
 RATIOS = ("secondary.lr_ratio", "primary.lr_ratio", "excitation.lr_ratio")
 
 
+def belongs_to_scenario(path: str) -> bool:
+    """Whether a parameter path is the scenario's (its speed, a profile's number, the
+    left/right excitation ratio) rather than the vehicle's -- by its form, so that it is
+    known before a scenario is (the twist test has none).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> [belongs_to_scenario(p) for p in ("speed", "left.height", "excitation.lr_ratio", "bodies.body.cog.y")]
+    [True, True, True, False]
+    """
+    return path in ("speed", "excitation.lr_ratio") or path.startswith(("left.", "right."))
+
+
+def check_paths_for(criterion: Criterion, paths) -> None:
+    """Refuse scenario paths for a criterion that runs no scenario (the static twist test).
+
+    Parameters
+    ----------
+    criterion : Criterion
+    paths : sequence of str
+
+    Raises
+    ------
+    InputError
+        Field ``path``, naming the first scenario path.
+    """
+    scenario_only = [p for p in paths if belongs_to_scenario(p)]
+    if scenario_only and not criterion.needs_scenario:
+        raise InputError(
+            "path",
+            f"{scenario_only[0]} belongs to the scenario; the {criterion.name} criterion is a "
+            "static test with no scenario: vary the vehicle's numbers (bodies..., springs...)",
+        )
+
+
 class ParameterSpace:
     """The numbers that can be varied for one vehicle and scenario, and their values.
 
